@@ -207,3 +207,86 @@ def test_stale_replies_are_dropped_and_replies_from_the_future_rejected(ros_cont
                        r'within 0.5 s'):
         server.exchange(DT_NS * 400, [(state, JointState())])
     server.destroy()
+
+
+def _take_into(subscription, out):
+    from aeroassist_ros.ros.runtime import Inbox
+    taken = Inbox.take(subscription)
+    if taken is not None:
+        out.append(taken[0])
+    return bool(out)
+
+
+def test_raw_lockstep_matches_stamps_in_place_and_checks_the_reply_stamp(ros_context):
+    from aeroassist_ros.ros import convert as cv, lockstep, runtime
+    from rclpy.node import Node
+    from rclpy.serialization import deserialize_message
+    from sensor_msgs.msg import JointState
+
+    server_node = Node('raw_server', context=ros_context)
+    peer = Node('raw_peer', context=ros_context)
+    config = lockstep.LockstepConfig(reply_timeout_s=0.5, startup_timeout_s=20.0)
+    server = lockstep.LockstepServer(server_node, {'/raw_reply': JointState}, config, raw=True)
+    request = server.publisher('/raw_request', JointState)
+    codec = cv.joint_state_codec(['u'])
+    reply_publisher = peer.create_publisher(JointState, '/raw_reply', lockstep.lockstep_qos())
+    # The peer reads the requests raw too; a request published as bytes arrives as those bytes.
+    seen = peer.create_subscription(JointState, '/raw_request', lambda msg: None,
+                                    lockstep.lockstep_qos(), raw=True)
+    server.start()
+
+    reply_publisher.publish(codec.encode(0, [0.0]))  # stale for the step below
+    reply_publisher.publish(codec.encode(DT_NS * 100, [2.5]))
+    sent = codec.encode(DT_NS * 100, [7.0])
+    replies = server.exchange(DT_NS * 100, [(request, sent)])
+    assert isinstance(replies['/raw_reply'], bytes)
+    assert codec.values(replies['/raw_reply'], 'reply') == (DT_NS * 100, np.array([2.5]))
+    assert server.stale_replies == 1
+    taken = []
+    assert runtime.wait_until(lambda: _take_into(seen, taken), 5.0)
+    assert taken == [sent]
+    # An object reply is matched the same way (its stamp read from the wire bytes).
+    msg = deserialize_message(codec.encode(DT_NS * 300, [1.0]), JointState)
+    reply_publisher.publish(msg)
+    with pytest.raises(lockstep.LockstepError, match='from the future'):
+        server.exchange(DT_NS * 200, [(request, sent)])
+    server.destroy()
+
+    client_node = Node('raw_client', context=ros_context)
+
+    def late(data, stamp):
+        return codec.encode(stamp + 1, [0.0])
+    client = lockstep.LockstepClient(client_node, '/raw_request', JointState, '/raw_answer',
+                                     JointState, late, config, raw=True)
+    with pytest.raises(lockstep.LockstepError, match='is stamped'):
+        client._answer(codec.encode(DT_NS, [1.0]))
+    client.destroy()
+
+
+def test_bytes_published_by_a_codec_read_like_the_object_published(ros_context):
+    from aeroassist_ros.ros import convert as cv, lockstep, runtime
+    from rclpy.node import Node
+    from rclpy.serialization import deserialize_message
+    from rosbags.typesys import get_typestore, Stores
+    from sensor_msgs.msg import JointState
+
+    node = Node('wire', context=ros_context)
+    publisher = node.create_publisher(JointState, '/wire', lockstep.lockstep_qos())
+    subscription = node.create_subscription(JointState, '/wire', lambda msg: None,
+                                            lockstep.lockstep_qos(), raw=True)
+    assert runtime.wait_until(lambda: publisher.get_subscription_count() == 1, 10.0)
+    names = ['speed', 'altitude', 'heat_rate']
+    values = [7160.0, 75e3, 5.5e5]
+    msg = JointState(name=names, position=values)
+    msg.header.stamp = cv.time_from_nanoseconds(DT_NS * 7)
+    publisher.publish(msg)
+    publisher.publish(cv.joint_state_codec(names).encode(DT_NS * 7, values))
+    received = []
+    assert runtime.wait_until(lambda: _take_into(subscription, received) and len(received) == 2,
+                              10.0)
+    from_object, from_codec = received
+    assert len(from_object) == len(from_codec)
+    assert deserialize_message(from_object, JointState) == deserialize_message(from_codec,
+                                                                               JointState)
+    store = get_typestore(Stores.LATEST)
+    assert store.deserialize_cdr(from_codec, 'sensor_msgs/msg/JointState').name == names

@@ -265,3 +265,86 @@ def test_path_round_trip():
     # Body FRD aligned with ECEF: FLU is a rotation by pi about x.
     q = msg.poses[0].pose.orientation
     np.testing.assert_allclose([q.x, q.y, q.z, q.w], [1, 0, 0, 0], atol=1e-15)
+
+
+# -- fixed-layout CDR -----------------------------------------------------------------------------
+
+def _random_state(seed):
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=4)
+    return (rng.normal(size=3) * 6.4e6, cv.dcm_from_quaternion(q / np.linalg.norm(q)),
+            rng.normal(size=3) * 7e3, rng.normal(size=3) * 0.1)
+
+
+def _rosbags_reader(type_name):
+    from rosbags.typesys import get_typestore, Stores
+    store = get_typestore(Stores.LATEST)
+    return lambda data: store.deserialize_cdr(data, type_name)
+
+
+def test_codec_bytes_are_the_messages_of_the_object_path():
+    t_ns = 1234 * cv.NS_PER_S + 567_890_123
+    r, dcm, v, w = _random_state(5)
+    odometry = cv.odometry_from_state(0.0, r, dcm, v, w)
+    odometry.header.stamp = cv.time_from_nanoseconds(t_ns)
+    data = cv.odometry_codec().encode(t_ns, cv.odometry_values(r, dcm, v, w))
+    # rclpy's deserializer (the middleware's type support) is the reference decoder.
+    assert deserialize_message(data, Odometry) == odometry
+    assert len(data) == len(serialize_message(odometry))
+    assert _rosbags_reader('nav_msgs/msg/Odometry')(data).pose.pose.position.x == r[0]
+
+    from sensor_msgs.msg import NavSatFix
+    navsat = cv.navsat_from_position(0.0, 0.3, -2.1, 81e3)
+    navsat.header.stamp = cv.time_from_nanoseconds(t_ns)
+    data = cv.navsat_codec().encode(t_ns, cv.navsat_values(0.3, -2.1, 81e3))
+    assert deserialize_message(data, NavSatFix) == navsat
+    back = _rosbags_reader('sensor_msgs/msg/NavSatFix')(data)
+    assert (back.altitude, back.status.status) == (81e3, navsat.status.status)
+
+    clock = cv.clock_codec().encode(t_ns, ())
+    assert cv.nanoseconds_from_time(deserialize_message(clock, cv.Clock).clock) == t_ns
+    assert cv.stamp_of_cdr(clock) == t_ns
+
+
+def test_joint_state_codec_reads_any_layout_and_checks_names_and_values():
+    names = ['thrust', 'elevator', 'aileron', 'rudder', 'throttle']
+    codec = cv.joint_state_codec(names)
+    values = np.array([1500.0, -0.05, 1e-3, 0.0, 0.4])
+    t_ns = 42 * cv.NS_PER_S + 100_000_000
+    data = codec.encode(t_ns, values)
+    msg = deserialize_message(data, JointState)
+    assert list(msg.name) == names and list(msg.position) == list(values)
+    assert list(msg.velocity) == [] and cv.nanoseconds_from_time(msg.header.stamp) == t_ns
+    assert _rosbags_reader('sensor_msgs/msg/JointState')(data).name == names
+    stamp, got = codec.values(data, 'controls')
+    assert stamp == t_ns and np.array_equal(got, values)
+    # Another publisher's layout (velocities filled) is read through the general path.
+    msg.velocity = [0.0] * 5
+    stamp, got = codec.values(serialize_message(msg), 'controls')
+    assert stamp == t_ns and np.array_equal(got, values)
+    msg.name = ['thrust', 'elevator', 'aileron', 'rudder', 'pulse_frequency']
+    with pytest.raises(ValueError, match=r"controls: names .*'pulse_frequency'.* differ"):
+        codec.values(serialize_message(msg), 'controls')
+    with pytest.raises(ValueError, match=r'JointState.position\[1\] \(elevator\) is nan'):
+        codec.values(codec.encode(t_ns, [1.0, math.nan, 0.0, 0.0, 0.0]), 'controls')
+    with pytest.raises(ValueError, match=r'\(4,\) values for a block of 5'):
+        codec.encode(t_ns, values[:4])
+    with pytest.raises(ValueError, match='int32'):
+        codec.encode(2**31 * cv.NS_PER_S, values)
+
+
+def test_stamp_of_cdr_reads_both_byte_orders_and_refuses_the_rest():
+    assert cv.stamp_of_cdr(b'\x00\x01\x00\x00' + (7).to_bytes(4, 'little')
+                           + (9).to_bytes(4, 'little')) == 7 * cv.NS_PER_S + 9
+    assert cv.stamp_of_cdr(b'\x00\x00\x00\x00' + (7).to_bytes(4, 'big')
+                           + (9).to_bytes(4, 'big')) == 7 * cv.NS_PER_S + 9
+    assert cv.stamp_of_cdr(b'\x00\x01\x00\x00\x01') is None
+    assert cv.stamp_of_cdr(b'\x00\x07\x00\x00' + bytes(8)) is None  # XCDR2: not handled
+
+
+def test_a_codec_refuses_values_that_are_not_one_block():
+    def split(values):
+        return JointState(name=['a', 'b'], position=[float(values[0])],
+                          effort=[float(values[1])])
+    with pytest.raises(ValueError, match='not one contiguous float64 block'):
+        cv.FixedLayoutCodec(split, 2)

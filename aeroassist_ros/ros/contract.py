@@ -48,7 +48,7 @@ class Topic(NamedTuple):
 #: Every topic of the graph (relative names), by name.
 TOPICS: dict[str, Topic] = {t.name: t for t in (
     Topic('/clock', 'rosgraph_msgs/msg/Clock', 'stream', 'dynamics',
-          'sim time t_k, once per step before the state'),
+          'sim time t_k, once per step, right after the state'),
     Topic('state/vector', 'sensor_msgs/msg/JointState', 'stream', 'dynamics',
           'lockstep request: the 14 rigid-body states (r_BE_E m, v_BE_E m/s, q_BE, '
           'omega_BI_B rad/s, mass kg), impulse_excess N s and step k; stamp t_k'),

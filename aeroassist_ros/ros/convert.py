@@ -45,6 +45,7 @@ from __future__ import annotations
 import array
 from collections.abc import Mapping, Sequence
 import math
+import struct
 from typing import Any, NamedTuple
 
 from builtin_interfaces.msg import Duration, Time
@@ -66,10 +67,13 @@ __all__ = [
     'duration_from_seconds', 'seconds_from_duration', 'clock_from_seconds',
     'flu_from_frd', 'frd_from_flu', 'enu_from_ned', 'ned_from_enu',
     'quaternion_from_dcm', 'dcm_from_quaternion', 'orientation_enu_from_ned',
-    'NamedVector', 'joint_state_from_named', 'named_from_joint_state',
+    'NamedVector', 'joint_state_from_named', 'named_from_joint_state', 'vector_from_joint_state',
     'ProfileSeries', 'joint_trajectory_from_profile', 'profile_from_joint_trajectory',
     'VehicleState', 'odometry_from_state', 'state_from_odometry',
     'navsat_from_position', 'position_from_navsat',
+    'stamp_of_cdr', 'FixedLayoutCodec', 'JointStateCodec', 'joint_state_codec', 'clock_codec',
+    'ODOMETRY_VALUES', 'odometry_values', 'odometry_codec',
+    'NAVSAT_VALUES', 'navsat_values', 'navsat_codec',
     'path_from_positions', 'positions_from_path',
     'STATUS_LEVELS', 'NodeStatus', 'diagnostic_array_from_status', 'status_from_diagnostic_array',
 ]
@@ -86,9 +90,203 @@ FLU_FROM_FRD = np.diag([1.0, -1.0, -1.0])
 ENU_FROM_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
 
 _INT32_MIN, _INT32_MAX = -2**31, 2**31 - 1
+_STAMP_LE, _STAMP_BE = struct.Struct('<iI'), struct.Struct('>iI')
 _EYE3 = np.eye(3)
 #: Tolerance on the norm of an incoming quaternion and the orthonormality of a DCM.
 _UNIT_TOLERANCE = 1e-6
+
+
+# -- fixed-layout CDR (the per-step messages) ----------------------------------------------------
+
+#: CDR encapsulation headers (OMG DDS-XTypes 7.6.3.1.2): plain CDR, little / big endian.
+_CDR_LE, _CDR_BE = b'\x00\x01\x00\x00', b'\x00\x00\x00\x00'
+#: Sentinel stamp used to locate the stamp in a prototype's serialization.
+_SENTINEL_SEC, _SENTINEL_NSEC = 0x5A3C1E2D, 0x2B3C4D5E
+
+
+def stamp_of_cdr(data: bytes) -> int | None:
+    """
+    Integer nanoseconds of the leading ``builtin_interfaces/Time`` of a serialized message.
+
+    Every stamped message (first field ``std_msgs/Header``) and ``rosgraph_msgs/Clock`` begin
+    with the stamp, right after the 4-byte encapsulation header: int32 seconds, uint32
+    nanoseconds. Returns None for data that is not plain CDR or too short.
+    """
+    if len(data) < 12:
+        return None
+    head = data[:4]
+    if head == _CDR_LE:
+        sec, nanosec = _STAMP_LE.unpack_from(data, 4)
+    elif head == _CDR_BE:
+        sec, nanosec = _STAMP_BE.unpack_from(data, 4)
+    else:
+        return None
+    return sec * NS_PER_S + nanosec
+
+
+class FixedLayoutCodec:
+    """
+    Serializer of a message whose CDR bytes are fixed but for a stamp and a block of doubles.
+
+    The per-step messages of the graph (``/clock``, the state vector, its views, the controls)
+    keep their names and frame ids for a whole run; only the stamp and some float64 fields
+    change. This codec serializes a prototype once with the middleware's own serializer
+    (``rclpy.serialization``, i.e. exactly the bytes rclpy would publish), finds the stamp and
+    the value block in it, and then encodes a message by joining the constant parts with the
+    packed stamp and values (a few microseconds, against tens for building the message object
+    and letting rclpy convert it); it decodes by checking the constant parts and reading the
+    values in place. Publishers take the bytes (``Publisher.publish`` of serialized data) and
+    ``raw=True`` subscriptions give them.
+
+    Parameters
+    ----------
+    build
+        ``build(values)`` -> the message with the float64 fields set to ``values`` (in the
+        order they are serialized, contiguous), every other field at its run-constant value.
+    size
+        Number of values.
+
+    Raises
+    ------
+    ValueError
+        If the values are not one contiguous block of the serialization.
+
+    """
+
+    def __init__(self, build: Any, size: int) -> None:
+        self.size = int(size)
+        sentinel = 1.0 + np.arange(self.size, dtype='<f8') * 2.0**-20 + math.pi * 1e-3
+        prototype = build(sentinel)
+        self.msg_type = type(prototype)
+        stamp = _stamp_field(prototype)
+        stamp.sec, stamp.nanosec = _SENTINEL_SEC, _SENTINEL_NSEC
+        data = _serialize_plain_cdr(prototype)
+        stamp_bytes = _STAMP_LE.pack(_SENTINEL_SEC, _SENTINEL_NSEC)
+        block = sentinel.tobytes()
+        s_at = data.find(stamp_bytes)
+        v_at = data.find(block) if self.size else len(data)
+        if s_at != 4 or data.count(stamp_bytes) != 1 or v_at < 12 or (
+                self.size and data.count(block) != 1):
+            raise ValueError(f'{self.msg_type.__name__}: the {self.size} values are not one '
+                             'contiguous float64 block after the stamp')
+        self.length = len(data)
+        self._head = data[:4]
+        self._middle = data[12:v_at]
+        self._tail = data[v_at + 8 * self.size:]
+        self._values_at = v_at
+
+    def encode(self, t_ns: int, values: Any) -> bytes:
+        """Serialize the message stamped ``t_ns`` [ns] with ``values`` (``size`` floats)."""
+        block = np.asarray(values, dtype='<f8')
+        if block.shape != (self.size,):
+            raise ValueError(f'{self.msg_type.__name__}: {block.shape} values for a block of '
+                             f'{self.size}')
+        sec, nanosec = _split(t_ns, 'stamp')
+        return b''.join((self._head, _STAMP_LE.pack(sec, nanosec), self._middle,
+                         block.tobytes(), self._tail))
+
+    def decode(self, data: bytes) -> tuple[int, np.ndarray] | None:
+        """
+        ``(stamp [ns], values)`` of serialized ``data``, or None if its layout differs.
+
+        None means the constant fields differ (other names, frame ids, a velocity array, a
+        big-endian peer ...): the caller deserializes it the general way
+        (:meth:`message`) and checks it there.
+        """
+        if (len(data) != self.length or data[:4] != self._head
+                or data[12:self._values_at] != self._middle
+                or data[self._values_at + 8 * self.size:] != self._tail):
+            return None
+        sec, nanosec = _STAMP_LE.unpack_from(data, 4)
+        values = np.frombuffer(data, dtype='<f8', count=self.size, offset=self._values_at)
+        return sec * NS_PER_S + nanosec, values.astype(float)
+
+    def message(self, data: bytes) -> Any:
+        """Deserialize ``data`` (any layout) into the message object, by the middleware."""
+        from rclpy.serialization import deserialize_message
+        return deserialize_message(data, self.msg_type)
+
+
+def _serialize_plain_cdr(msg: Any) -> bytes:
+    """
+    Little-endian plain CDR of a message object, exact length, zero padding.
+
+    By ``mcap_ros2``'s serializer, from the type's definition as rosbag2 stores it
+    (:func:`aeroassist_ros.ros.recorder.message_definition`). rclpy's own
+    ``serialize_message`` is not used for templates: its buffer carries uninitialized padding
+    and trailing bytes.
+    """
+    from mcap_ros2._dynamic import serialize_dynamic
+
+    from .recorder import message_definition
+    module = type(msg).__module__.split('.')
+    type_name = f'{module[0]}/{module[1]}/{type(msg).__name__}'
+    encoding, text = message_definition(type_name)
+    if encoding != 'ros2msg':
+        raise ValueError(f'{type_name}: no .msg definition found (got {encoding})')
+    return bytes(serialize_dynamic(type_name, text)[type_name](_plain(msg)))
+
+
+def _plain(value: Any) -> Any:
+    """Message object -> nested dicts and lists (what ``mcap_ros2`` serializes)."""
+    if hasattr(value, 'get_fields_and_field_types'):
+        return {name: _plain(getattr(value, name)) for name in value.get_fields_and_field_types()}
+    if isinstance(value, (list, tuple, array.array, np.ndarray)):
+        return [_plain(item) for item in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _stamp_field(msg: Any) -> Time:
+    if isinstance(msg, Clock):
+        return msg.clock
+    return msg.header.stamp
+
+
+class JointStateCodec(FixedLayoutCodec):
+    """
+    Codec of ``sensor_msgs/JointState`` with fixed names and only ``position`` values.
+
+    :meth:`values` reads any JointState: the fixed layout in place, anything else (a peer
+    that fills ``velocity``, pads differently, or is big-endian) through the middleware's
+    deserializer, checked like :func:`vector_from_joint_state`.
+    """
+
+    def __init__(self, names: Sequence[str]) -> None:
+        self.names = tuple(names)
+        fixed = list(self.names)
+
+        def build(values: np.ndarray) -> JointState:
+            return JointState(name=fixed, position=array.array('d', values.tolist()))
+        super().__init__(build, len(fixed))
+
+    def values(self, data: bytes, topic: str) -> tuple[int, np.ndarray]:
+        """
+        ``(stamp [ns], values)`` of a serialized JointState, checked.
+
+        Raises
+        ------
+        ValueError
+            Naming ``topic``, when the names differ from the codec's or a value is not finite.
+
+        """
+        decoded = self.decode(data)
+        if decoded is not None and np.all(np.isfinite(decoded[1])):
+            return decoded
+        msg = self.message(data)
+        return (nanoseconds_from_time(msg.header.stamp),
+                vector_from_joint_state(msg, self.names, topic))
+
+
+def joint_state_codec(names: Sequence[str]) -> JointStateCodec:
+    """Codec of ``sensor_msgs/JointState`` with these names and only ``position`` values."""
+    return JointStateCodec(names)
+
+
+def clock_codec() -> FixedLayoutCodec:
+    """Codec of ``rosgraph_msgs/Clock`` (no values: ``encode(t_ns, ())``)."""
+    return FixedLayoutCodec(lambda values: Clock(), 0)
 
 
 # -- checks ---------------------------------------------------------------------------------------
@@ -369,6 +567,27 @@ def named_from_joint_state(msg: JointState, required: Sequence[str] = ()) -> Nam
 
 # -- sampled profiles <-> trajectory_msgs/JointTrajectory -----------------------------------------
 
+def vector_from_joint_state(msg: JointState, names: Sequence[str], topic: str) -> np.ndarray:
+    """
+    Return the ``position`` values of a JointState named exactly ``names``, checked.
+
+    Raises
+    ------
+    ValueError
+        Naming ``topic``: the names differ from the expected ones, the counts differ, or a
+        value is not finite (naming the entry).
+
+    """
+    if len(msg.name) != len(names) or list(msg.name) != list(names):
+        raise ValueError(f'{topic}: names {list(msg.name)} differ from the contract '
+                         f'{list(names)}')
+    values = np.array(msg.position, dtype=float)
+    if values.size != len(names) or not np.all(np.isfinite(values)):
+        named_from_joint_state(msg)  # raises, naming the field and the entry
+        raise ValueError(f'{topic}: {values.size} values for {len(names)} names')
+    return values
+
+
 class ProfileSeries(NamedTuple):
     """Samples of one output: times from the profile's origin [s], values and rates (SI)."""
 
@@ -516,21 +735,58 @@ def odometry_from_state(t_s: float, r_BE_E: Any, dcm_BE: Any, v_BE_B: Any, omega
     ``omega_BE = omega_BI - omega_EI`` with the Earth's rate ``earth_rate_rad_s`` about z_E.
     Covariances are zero (simulation truth).
     """
+    values = odometry_values(r_BE_E, dcm_BE, v_BE_B, omega_BI_B,
+                             earth_rate_rad_s=earth_rate_rad_s)
+    msg = _odometry_message(values, frame_id, child_frame_id)
+    msg.header.stamp = time_from_seconds(t_s)
+    return msg
+
+
+#: Number of float64 values of a ``nav_msgs/Odometry`` (pose, its covariance, twist, its).
+ODOMETRY_VALUES = 85
+
+
+def odometry_values(r_BE_E: Any, dcm_BE: Any, v_BE_B: Any, omega_BI_B: Any, *,
+                    earth_rate_rad_s: float = EARTH_ROTATION_RATE_RAD_S) -> np.ndarray:
+    """
+    Return the float64 fields of :func:`odometry_from_state`'s message, in serialization order.
+
+    Position (3, m), orientation (x, y, z, w), pose covariance (36 zeros), linear and angular
+    velocity (3 + 3, body FLU), twist covariance (36 zeros): the block of
+    :func:`odometry_codec`.
+    """
     r = _finite_array(r_BE_E, 'r_BE_E', shape=(3,))
     dcm = _check_rotation(dcm_BE, 'dcm_BE')
     v = _finite_array(v_BE_B, 'v_BE_B', shape=(3,))
     omega_BI = _finite_array(omega_BI_B, 'omega_BI_B', shape=(3,))
-    omega_BE_B = omega_BI - dcm @ np.array([0.0, 0.0, float(earth_rate_rad_s)])
+    omega_BE_B = omega_BI - dcm[:, 2] * float(earth_rate_rad_s)
+    values = np.zeros(ODOMETRY_VALUES)
+    values[0:3] = r
+    values[3:7] = _quaternion_of_rotation(dcm.T @ FLU_FROM_FRD)
+    values[43:46] = FLU_FROM_FRD @ v
+    values[46:49] = FLU_FROM_FRD @ omega_BE_B
+    return values
+
+
+def _odometry_message(values: np.ndarray, frame_id: str, child_frame_id: str) -> Odometry:
     msg = Odometry()
-    msg.header.stamp = time_from_seconds(t_s)
     msg.header.frame_id = frame_id
     msg.child_frame_id = child_frame_id
-    msg.pose.pose.position = Point(x=float(r[0]), y=float(r[1]), z=float(r[2]))
-    msg.pose.pose.orientation = _orientation_msg(quaternion_from_dcm(dcm.T @ FLU_FROM_FRD))
-    v_flu, w_flu = FLU_FROM_FRD @ v, FLU_FROM_FRD @ omega_BE_B
-    msg.twist.twist.linear = Vector3(x=float(v_flu[0]), y=float(v_flu[1]), z=float(v_flu[2]))
-    msg.twist.twist.angular = Vector3(x=float(w_flu[0]), y=float(w_flu[1]), z=float(w_flu[2]))
+    x = [float(v) for v in values]
+    msg.pose.pose.position = Point(x=x[0], y=x[1], z=x[2])
+    msg.pose.pose.orientation = Quaternion(x=x[3], y=x[4], z=x[5], w=x[6])
+    msg.pose.covariance = array.array('d', x[7:43])
+    msg.twist.twist.linear = Vector3(x=x[43], y=x[44], z=x[45])
+    msg.twist.twist.angular = Vector3(x=x[46], y=x[47], z=x[48])
+    msg.twist.covariance = array.array('d', x[49:85])
     return msg
+
+
+def odometry_codec(frame_id: str = EARTH_FRAME,
+                   child_frame_id: str = BODY_FRAME) -> FixedLayoutCodec:
+    """Codec of :func:`odometry_from_state`'s messages: ``encode(t_ns, odometry_values(...))``."""
+    return FixedLayoutCodec(lambda values: _odometry_message(values, frame_id, child_frame_id),
+                            ODOMETRY_VALUES)
 
 
 def state_from_odometry(msg: Odometry, *,
@@ -565,15 +821,37 @@ def navsat_from_position(t_s: float, latitude_rad: float, longitude_rad: float,
     Latitude and longitude are converted from radians to the message's degrees; the altitude
     is above the sphere [m]. Status ``STATUS_FIX``, covariance type unknown (simulation truth).
     """
-    msg = NavSatFix()
+    msg = _navsat_message(navsat_values(latitude_rad, longitude_rad, altitude_m), frame_id)
     msg.header.stamp = time_from_seconds(t_s)
+    return msg
+
+
+#: Number of float64 values of a ``sensor_msgs/NavSatFix``.
+NAVSAT_VALUES = 12
+
+
+def navsat_values(latitude_rad: float, longitude_rad: float, altitude_m: float) -> np.ndarray:
+    """Latitude, longitude (deg), altitude (m), covariance (9 zeros): :func:`navsat_codec`'s."""
+    values = np.zeros(NAVSAT_VALUES)
+    values[0] = math.degrees(_finite_scalar(latitude_rad, 'latitude_rad'))
+    values[1] = math.degrees(_finite_scalar(longitude_rad, 'longitude_rad'))
+    values[2] = _finite_scalar(altitude_m, 'altitude_m')
+    return values
+
+
+def _navsat_message(values: np.ndarray, frame_id: str) -> NavSatFix:
+    msg = NavSatFix()
     msg.header.frame_id = frame_id
     msg.status.status = NavSatStatus.STATUS_FIX
-    msg.latitude = math.degrees(_finite_scalar(latitude_rad, 'latitude_rad'))
-    msg.longitude = math.degrees(_finite_scalar(longitude_rad, 'longitude_rad'))
-    msg.altitude = _finite_scalar(altitude_m, 'altitude_m')
+    msg.latitude, msg.longitude, msg.altitude = (float(v) for v in values[:3])
+    msg.position_covariance = array.array('d', values[3:].tolist())
     msg.position_covariance_type = NavSatFix.COVARIANCE_TYPE_UNKNOWN
     return msg
+
+
+def navsat_codec(frame_id: str = BODY_FRAME) -> FixedLayoutCodec:
+    """Codec of :func:`navsat_from_position`'s messages: ``encode(t_ns, navsat_values(...))``."""
+    return FixedLayoutCodec(lambda values: _navsat_message(values, frame_id), NAVSAT_VALUES)
 
 
 def position_from_navsat(msg: NavSatFix) -> tuple[float, float, float, float]:

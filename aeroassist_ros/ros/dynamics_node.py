@@ -12,7 +12,7 @@ substeps, on-off pulses integrated pulse by pulse), takes the trimmed initial st
 ``initial_state`` (published by the inverse simulation) and runs the lockstep of DESIGN.md
 section 2 as its :class:`~aeroassist_ros.ros.lockstep.LockstepServer`. For each step k = 0 .. n:
 
-1. publish ``/clock`` = t_k and ``state/vector`` (x_k, the pulses' impulse excess, k), stamp t_k;
+1. publish ``state/vector`` (x_k, the pulses' impulse excess, k), stamp t_k, then ``/clock`` = t_k;
 2. while the inverse simulation computes, publish the other views of x_k: ``state/flight``
    (every model output, heat rate, wall temperature), ``state/odometry``, ``state/navsat``;
 3. wait for ``controls`` stamped t_k (a missing reply ends the run after
@@ -34,7 +34,6 @@ ROS parameters: ``scenario``, ``overrides`` and the scenario's values (see
 
 from __future__ import annotations
 
-import array
 from collections.abc import Sequence
 import dataclasses
 import math
@@ -48,7 +47,7 @@ from . import convert
 from .contract import control_names, FLIGHT_EXTRA_NAMES, STATE_VECTOR_NAMES
 from .graph_node import (EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main,
                          stop_exit_code)
-from .inverse_node import graph_problem, state_message, vector_of
+from .inverse_node import graph_problem
 from .lockstep import LockstepServer, LockstepTimeout
 from ..core.eom.common import BufferedFunction
 from ..core.frames import dcm_from_quaternion
@@ -86,6 +85,11 @@ class StateViews:
     """
     The views of a state published beside ``state/vector``: flight vector, odometry, NavSatFix.
 
+    Serialized by fixed-layout codecs (:class:`~aeroassist_ros.ros.convert.FixedLayoutCodec`):
+    the bytes are those rclpy would publish for the messages of
+    :func:`~aeroassist_ros.ros.convert.odometry_from_state` and
+    :func:`~aeroassist_ros.ros.convert.navsat_from_position` (a test decodes and compares them).
+
     Parameters
     ----------
     model
@@ -96,8 +100,6 @@ class StateViews:
     """
 
     def __init__(self, model: Any, vehicle: Any) -> None:
-        from sensor_msgs.msg import JointState
-        self._joint_state = JointState
         self.model = model
         self.vehicle = vehicle
         self.names = [*model.output_names, *FLIGHT_EXTRA_NAMES]
@@ -106,24 +108,29 @@ class StateViews:
         index = model.output_names.index
         self._i = {name: index(name) for name in ('altitude', 'speed', 'latitude', 'longitude')}
         self._earth_rate = model.earth.rotation_rate_rad_s
+        self._flight = convert.joint_state_codec(self.names)
+        self._odometry = convert.odometry_codec()
+        self._navsat = convert.navsat_codec()
+        self._flight_values = np.zeros(len(self.names))
+        self._n_outputs = len(model.output_names)
 
-    def messages(self, x: np.ndarray, t_s: float, stamp: Any) -> tuple[Any, Any, Any]:
-        """(state/flight, state/odometry, state/navsat) of state ``x`` at ``t_s``, stamped."""
+    def messages(self, x: np.ndarray, t_ns: int) -> tuple[bytes, bytes, bytes]:
+        """Serialize (state/flight, state/odometry, state/navsat) of state ``x``, stamped t_ns."""
         y = self._outputs(x)
         i = self._i
         altitude = y[i['altitude']]
         heat, wall = self._heating(altitude, y[i['speed']])
-        flight = self._joint_state(name=self.names, position=array.array(
-            'd', [*y, float(heat[0]), float(wall[0])]))
-        flight.header.stamp = stamp
+        values = self._flight_values
+        values[:self._n_outputs] = y
+        values[self._n_outputs] = float(heat[0])
+        values[self._n_outputs + 1] = float(wall[0])
+        flight = self._flight.encode(t_ns, values)
         q = x[6:10] / math.sqrt(float(x[6:10] @ x[6:10]))  # |q| drifts by ~1e-9 over a run
         dcm_BE = np.asarray(dcm_from_quaternion(q), dtype=float)
-        odometry = convert.odometry_from_state(t_s, x[0:3], dcm_BE, dcm_BE @ x[3:6], x[10:13],
-                                               earth_rate_rad_s=self._earth_rate)
-        odometry.header.stamp = stamp
-        navsat = convert.navsat_from_position(t_s, y[i['latitude']], y[i['longitude']],
-                                              altitude)
-        navsat.header.stamp = stamp
+        odometry = self._odometry.encode(t_ns, convert.odometry_values(
+            x[0:3], dcm_BE, dcm_BE @ x[3:6], x[10:13], earth_rate_rad_s=self._earth_rate))
+        navsat = self._navsat.encode(t_ns, convert.navsat_values(
+            y[i['latitude']], y[i['longitude']], altitude))
         return flight, odometry, navsat
 
 
@@ -172,7 +179,9 @@ def _run(gn: GraphNode) -> int:
     pulses = PulseTrain(propulsion.pulse_thrust_N, propulsion.pulse_width_s) if pulsed else None
     integrator = StepIntegrator(model, dt, config.integration_substeps, pulses)
     views = StateViews(model, scenario.vehicle)
-    controls = list(control_names(config.controls.thrust_mode))
+    controls = convert.joint_state_codec(control_names(config.controls.thrust_mode))
+    state_codec = convert.joint_state_codec(STATE_VECTOR_NAMES)
+    state_values = np.zeros(len(STATE_VECTOR_NAMES))
 
     gn.log.info(f'{scenario.name}: waiting for initial_state from inverse_simulation')
     initial = gn.wait_latched('initial_state', cfg.initial_state_timeout_s,
@@ -180,9 +189,10 @@ def _run(gn: GraphNode) -> int:
     if initial is None:
         gn.final = ('OK', f'stopped by {gn.stop.signal_name} before the run started')
         return stop_exit_code(gn.stop)
-    x = vector_of(initial, STATE_VECTOR_NAMES, 'initial_state')[:14].copy()
+    x = convert.vector_from_joint_state(initial, STATE_VECTOR_NAMES, 'initial_state')[:14].copy()
 
-    server = LockstepServer(gn.node, {'controls': JointState}, cfg.lockstep, stop=gn.stop)
+    server = LockstepServer(gn.node, {'controls': JointState}, cfg.lockstep, stop=gn.stop,
+                            raw=True)
     gn.params.on_change(lambda new: setattr(server, 'config', new.lockstep))
     state_publisher = server.publisher('state/vector', JointState)
     for topic in ('state/flight', 'state/odometry', 'state/navsat'):
@@ -202,17 +212,18 @@ def _run(gn: GraphNode) -> int:
         for k in range(n_steps + 1):
             t = k * dt
             t_ns = k * dt_ns
-            stamp = convert.time_from_nanoseconds(t_ns)
             gn.sim_time_s = t
             tick = time.perf_counter()
-            server.request(t_ns, [(state_publisher, state_message(
-                x, integrator.impulse_excess_Ns, k, t_ns))])
+            state_values[:14] = x
+            state_values[14] = integrator.impulse_excess_Ns
+            state_values[15] = k
+            server.request(t_ns, [(state_publisher, state_codec.encode(t_ns, state_values))])
             gn.count('/clock')
             gn.count('state/vector')
             tock = time.perf_counter()
             timing.request += tock - tick
             for topic, msg in zip(('state/flight', 'state/odometry', 'state/navsat'),
-                                  views.messages(x, t, stamp)):
+                                  views.messages(x, t_ns)):
                 gn.publish(topic, msg)
             tick = time.perf_counter()
             timing.views += tick - tock
@@ -231,7 +242,7 @@ def _run(gn: GraphNode) -> int:
             timing.wait += tock - tick
             if replies is None:
                 break
-            reply = vector_of(replies['controls'], controls, 'controls')
+            _, reply = controls.values(replies['controls'], 'controls')
             x = integrator.step(x, reply[:4], t, reply[4] if pulsed else 0.0)
             if not np.all(np.isfinite(x)):
                 raise FloatingPointError(f'step {k} (t = {t:.3f} s): the 6-DOF state is not '

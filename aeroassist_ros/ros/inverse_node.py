@@ -82,18 +82,6 @@ def state_message(x: np.ndarray, impulse_excess_Ns: float, step: int, t_ns: int)
     return msg
 
 
-def vector_of(msg: Any, names: Sequence[str], topic: str) -> np.ndarray:
-    """Return the values of a named vector message, checked: the expected names, finite."""
-    if len(msg.name) != len(names) or list(msg.name) != list(names):
-        raise ValueError(f'{topic}: names {list(msg.name)} differ from the contract '
-                         f'{list(names)}')
-    values = np.array(msg.position, dtype=float)
-    if values.size != len(names) or not np.all(np.isfinite(values)):
-        convert.named_from_joint_state(msg)  # raises, naming the field and the entry
-        raise ValueError(f'{topic}: {values.size} values for {len(names)} names')
-    return values
-
-
 class InverseResponder:
     """
     The inverse simulation behind the lockstep: state message -> controls message.
@@ -110,8 +98,6 @@ class InverseResponder:
     """
 
     def __init__(self, engine: InverseSimulation, u0: np.ndarray, model: Any) -> None:
-        from sensor_msgs.msg import JointState
-        self._joint_state = JointState
         self.engine = engine
         config = engine.config
         self.dt = config.step_s
@@ -137,10 +123,18 @@ class InverseResponder:
             + (['desired/roll_rate_law'] if self._roll_law is not None else [])
             + ['cost', 'newton_iterations', 'residual']
             + [f'saturated/{n}' for n in SATURATION_LIMITS])
+        self._states = convert.joint_state_codec(STATE_VECTOR_NAMES)
+        self._controls = convert.joint_state_codec(self.control_names)
+        self._commands = convert.joint_state_codec(self.command_names)
+        self.t_ns = 0
 
-    def compute(self, request: Any) -> Any | None:
-        """Compute the controls of a ``state/vector`` message (None for the final state)."""
-        values = vector_of(request, STATE_VECTOR_NAMES, 'state/vector')
+    def compute(self, request: bytes, stamp_ns: int) -> bytes | None:
+        """
+        Answer a serialized ``state/vector`` with the serialized controls (None: final state).
+
+        The reply is stamped ``stamp_ns``, the request's stamp.
+        """
+        _, values = self._states.values(request, 'state/vector')
         k = int(values[15])
         if k >= self.n_steps:
             self.done = True
@@ -158,14 +152,14 @@ class InverseResponder:
         self.last = result
         self.next_step = k + 1
         self._t = t
+        self.t_ns = stamp_ns
         for name in result.saturated:
             if name in self.saturation:
                 self.saturation[name] += 1
-        return self._joint_state(name=self.control_names, position=array.array(
-            'd', [*result.u, result.thrust_command]))
+        return self._controls.encode(stamp_ns, [*result.u, result.thrust_command])
 
-    def commands(self, stamp: Any) -> Any:
-        """Build the ``guidance/commands`` of the step just answered, stamped ``stamp``."""
+    def commands(self) -> bytes:
+        """Serialize the ``guidance/commands`` of the step just answered, stamped like it."""
         result = self.last
         assert result is not None
         self._times[0] = self._t
@@ -178,9 +172,7 @@ class InverseResponder:
         saturated = [1.0 if name in result.saturated else 0.0 for name in SATURATION_LIMITS]
         values = [*result.pseudo_controls, *result.rate_command, *desired, result.cost,
                   float(result.iterations), result.residual, *saturated]
-        msg = self._joint_state(name=self.command_names, position=array.array('d', values))
-        msg.header.stamp = stamp
-        return msg
+        return self._commands.encode(self.t_ns, values)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -264,14 +256,14 @@ def _run(gn: GraphNode) -> int:
     def after_reply(request: Any, reply: Any) -> None:
         gn.count('controls')
         gn.sim_time_s = responder._t
-        gn.publish('guidance/commands', responder.commands(request.header.stamp))
+        gn.publish('guidance/commands', responder.commands())
         if time.monotonic() - gn._last_status >= gn.config.status_period_s:
             level, message, values = _progress(responder)
             gn.report(level, message, **values)
 
     client = LockstepClient(gn.node, 'state/vector', JointState, 'controls', JointState,
                             responder.compute, cfg.lockstep, stop=gn.stop,
-                            after_reply=after_reply)
+                            after_reply=after_reply, raw=True)
     gn.published.setdefault('controls', 0)
     recorders = cfg.recorder_subscribers
     client.start(min_subscribers=1 + recorders)

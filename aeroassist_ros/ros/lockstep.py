@@ -4,7 +4,7 @@
 The lockstep protocol (DESIGN.md section 2, "Sim time and lockstep").
 
 The node that owns simulation time (the dynamics node) runs a :class:`LockstepServer`: for each
-step k it publishes ``/clock`` at t_k and its request messages stamped t_k (the state), then
+step k it publishes its request messages stamped t_k (the state) and ``/clock`` at t_k, then
 waits until every reply topic (the controls) has delivered a message whose ``header.stamp`` is
 exactly t_k, and only then integrates to t_(k+1). Its peers run a :class:`LockstepClient`: for
 each request they compute a reply and stamp it with the request's stamp. Stamps are integer
@@ -21,6 +21,11 @@ topic and the step, and the run ends (the supervisor then closes the bag).
 Both sides wait on their subscriptions with a dedicated wait set
 (:class:`aeroassist_ros.ros.runtime.Inbox`), not an executor, and serve the node's other
 callbacks (parameters, latched inputs) between steps with ``spin_once(timeout_sec=0)``.
+With ``raw=True`` the lockstep messages cross as serialized CDR: requests and replies are
+``bytes`` (a :class:`~aeroassist_ros.ros.convert.FixedLayoutCodec` encodes and decodes them in
+microseconds), matched by the stamp read in place
+(:func:`~aeroassist_ros.ros.convert.stamp_of_cdr`); the ``/clock`` is always published
+serialized. Readers see the same messages either way.
 """
 
 from __future__ import annotations
@@ -37,8 +42,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rosgraph_msgs.msg import Clock
 
 from . import runtime
-from .convert import nanoseconds_from_time, NS_PER_S, seconds_from_nanoseconds, \
-    time_from_nanoseconds
+from .convert import clock_codec, nanoseconds_from_time, NS_PER_S, seconds_from_nanoseconds, \
+    stamp_of_cdr
 from ..core.params import Config, param
 
 __all__ = ['LockstepConfig', 'LockstepError', 'LockstepTimeout', 'LockstepServer',
@@ -119,23 +124,28 @@ class LockstepServer:
         Stop flag polled while waiting (a stop ends :meth:`exchange` with None).
     clock_topic
         Topic of the ``rosgraph_msgs/Clock`` published at every step.
+    raw
+        Take the replies serialized: :meth:`collect` returns their CDR ``bytes``.
 
     """
 
     def __init__(self, node: Node, replies: Mapping[str, type],
                  config: LockstepConfig | None = None, *,
-                 stop: runtime.StopRequest | None = None, clock_topic: str = '/clock') -> None:
+                 stop: runtime.StopRequest | None = None, clock_topic: str = '/clock',
+                 raw: bool = False) -> None:
         self.node = node
         self.config = config or LockstepConfig()
         self.stop = stop or runtime.StopRequest()
+        self.raw = raw
         self.clock_publisher = node.create_publisher(Clock, clock_topic, lockstep_qos())
+        self._clock = clock_codec()
         self._publishers: dict[str, Publisher] = {}
         self._replies: dict[str, Any] = {}
         self._latest: dict[str, Any] = {}
         for topic, msg_type in replies.items():
             self._replies[topic] = node.create_subscription(
                 msg_type, topic, lambda msg, topic=topic: self._offer(topic, msg),
-                lockstep_qos())
+                lockstep_qos(), raw=raw)
         self._inbox = runtime.Inbox(node, self._replies.values())
         self.stop.on_request(self._inbox.wake)
         self._serving = _Serving(node, self.config.service_period_s)
@@ -205,10 +215,11 @@ class LockstepServer:
     def exchange(self, t_ns: int, messages: Sequence[tuple[Publisher, Any]]
                  ) -> dict[str, Any] | None:
         """
-        Run step t_ns: publish the clock and ``messages``, return the replies stamped t_ns.
+        Run step t_ns: publish ``messages`` and the clock, return the replies stamped t_ns.
 
-        The caller stamps its messages with t_ns (``header.stamp``). Returns reply topic ->
-        message, or None when a stop was requested while waiting. Same as :meth:`request`
+        The caller stamps its messages with t_ns (``header.stamp``; messages may be objects
+        or serialized ``bytes``). Returns reply topic -> message (``bytes`` when ``raw``), or
+        None when a stop was requested while waiting. Same as :meth:`request`
         followed by :meth:`collect`; a caller with work to do while its peers compute (the
         dynamics node publishes the state's other views) calls the two itself.
 
@@ -226,7 +237,7 @@ class LockstepServer:
 
     def request(self, t_ns: int, messages: Sequence[tuple[Publisher, Any]]) -> None:
         """
-        Start step t_ns: pace it (real-time factor), publish ``/clock`` and the requests.
+        Start step t_ns: pace it (real-time factor), publish the requests and ``/clock``.
 
         Raises
         ------
@@ -236,10 +247,10 @@ class LockstepServer:
         """
         self._pace(t_ns)
         timeout = self.config.publish_timeout_s
-        stamp = time_from_nanoseconds(t_ns)
-        runtime.publish_reliably(self.clock_publisher, Clock(clock=stamp), timeout)
+        # The requests first: the peers start computing while the clock goes out.
         for publisher, msg in messages:
             runtime.publish_reliably(publisher, msg, timeout)
+        runtime.publish_reliably(self.clock_publisher, self._clock.encode(t_ns, ()), timeout)
         self._requested_ns = t_ns
         self._requested_at = time.monotonic()
 
@@ -290,7 +301,7 @@ class LockstepServer:
                 if taken is None:
                     return None
                 msg = taken[0]
-            got = nanoseconds_from_time(msg.header.stamp)
+            got = self._stamp(topic, msg)
             if got == t_ns:
                 return msg
             if got > t_ns:
@@ -298,6 +309,15 @@ class LockstepServer:
                                     f'while waiting for step t = '
                                     f'{seconds_from_nanoseconds(t_ns)} s (from the future)')
             self.stale_replies += 1
+
+    def _stamp(self, topic: str, msg: Any) -> int:
+        if not self.raw:
+            return nanoseconds_from_time(msg.header.stamp)
+        stamp = stamp_of_cdr(msg)
+        if stamp is None:
+            raise LockstepError(f'{topic}: a reply that is not CDR-serialized ({len(msg)} '
+                                'bytes)')
+        return stamp
 
     def destroy(self) -> None:
         """Release the wait set and the executor (the node is the caller's)."""
@@ -319,29 +339,35 @@ class LockstepClient:
         Where the replies (the controls) go.
     compute
         Function request message -> reply message; the client stamps the reply. It may return
-        None for a request that needs no reply (e.g. the final state of a run).
+        None for a request that needs no reply (e.g. the final state of a run). With ``raw``:
+        ``compute(request_bytes, stamp_ns)`` -> the reply's CDR ``bytes``, stamped
+        ``stamp_ns`` by ``compute`` (the client checks it), or None.
     config, stop
         As for :class:`LockstepServer`.
     after_reply
         Called as ``after_reply(request, reply)`` once the reply is published: work off the
         critical path (the server integrates meanwhile), e.g. publishing diagnostics.
+    raw
+        Take the requests and publish the replies serialized (see the module notes).
 
     """
 
     def __init__(self, node: Node, request_topic: str, request_type: type, reply_topic: str,
-                 reply_type: type, compute: Callable[[Any], Any],
+                 reply_type: type, compute: Callable[..., Any],
                  config: LockstepConfig | None = None, *,
                  stop: runtime.StopRequest | None = None,
-                 after_reply: Callable[[Any, Any], None] | None = None) -> None:
+                 after_reply: Callable[[Any, Any], None] | None = None,
+                 raw: bool = False) -> None:
         self.node = node
         self.config = config or LockstepConfig()
         self.stop = stop or runtime.StopRequest()
         self.compute = compute
         self.after_reply = after_reply
+        self.raw = raw
         self.reply_publisher: Publisher = node.create_publisher(reply_type, reply_topic,
                                                                 lockstep_qos())
         self.request_subscription = node.create_subscription(
-            request_type, request_topic, self._answer, lockstep_qos())
+            request_type, request_topic, self._answer, lockstep_qos(), raw=raw)
         self._inbox = runtime.Inbox(node, [self.request_subscription])
         self.stop.on_request(self._inbox.wake)
         self._serving = _Serving(node, self.config.service_period_s)
@@ -362,10 +388,23 @@ class LockstepClient:
 
     def _answer(self, request: Any) -> None:
         self.requests += 1
-        reply = self.compute(request)
-        if reply is None:
-            return
-        reply.header.stamp = request.header.stamp
+        if self.raw:
+            stamp = stamp_of_cdr(request)
+            if stamp is None:
+                raise LockstepError(f'{self.request_subscription.topic_name}: a request that '
+                                    f'is not CDR-serialized ({len(request)} bytes)')
+            reply = self.compute(request, stamp)
+            if reply is None:
+                return
+            if stamp_of_cdr(reply) != stamp:
+                raise LockstepError(f'{self.reply_publisher.topic_name}: the reply to the '
+                                    f'request stamped {stamp} ns is stamped '
+                                    f'{stamp_of_cdr(reply)}')
+        else:
+            reply = self.compute(request)
+            if reply is None:
+                return
+            reply.header.stamp = request.header.stamp
         runtime.publish_reliably(self.reply_publisher, reply, self.config.publish_timeout_s)
         self.answered += 1
         if self.after_reply is not None:

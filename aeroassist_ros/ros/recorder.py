@@ -101,6 +101,12 @@ class RecorderConfig(Config):
     batch_size: int = param(
         2000, unit='1', minimum=1, maximum=1_000_000,
         description='Most messages taken from one topic before looking at the others')
+    gather_period_s: float = param(
+        0.002, unit='s', minimum=0.0, maximum=1.0,
+        description='Least time between two rounds of takes: messages gather in the '
+                    "subscriptions' queues meanwhile, so the recorder wakes once per batch "
+                    'instead of once per message and leaves the CPU to the nodes it records '
+                    '(0: take each message as it comes)')
     stop_drain_s: float = param(
         0.2, unit='s', minimum=0.0, maximum=60.0,
         description='After a stop request, keep recording until no message came for this long')
@@ -700,8 +706,13 @@ class Recorder:
         stop.on_request(self._inbox.wake)
         started = time.monotonic()
         wait_s = min(0.05, self.config.discovery_period_s)
+        gather_s = self.config.gather_period_s
         while not stop.requested:
+            round_started = time.monotonic()
             self.spin_once(wait_s)
+            rest = gather_s - (time.monotonic() - round_started)
+            if rest > 0.0 and not stop.requested:
+                time.sleep(rest)
             if max_messages is not None and self.writer.message_count >= max_messages:
                 break
             if max_duration_s is not None and time.monotonic() - started >= max_duration_s:

@@ -9,6 +9,7 @@
     history: keep_all          # a slow recorder holds the publishers back; nothing is lost
     depth: 1000
     batch_size: 2000
+    gather_period_s: 0.002     # one wake-up per batch, not per message: CPU left to the nodes
     stop_drain_s: 0.2
     # header: log time = the header stamp (sim time) of stamped messages, /clock otherwise, so
     # `ros2 bag play` and the player replay the run in sim time.

@@ -22,6 +22,7 @@ import numpy as np
 
 from .config import InverseConfig
 from .engine import InverseSimulation
+from ..compiled import compile_function
 from ..eom.common import BufferedFunction
 from ..eom.rigid_body import RigidBodyModel
 from ..interfaces import AtmosphereModel
@@ -91,8 +92,10 @@ class StepIntegrator:
         self.step_s = step_s
         self.substeps = substeps
         self.pulses = pulses
-        self._fixed = BufferedFunction(discrete_step_function(model, step_s, substeps))
-        self._variable = BufferedFunction(discrete_step_function(model, None, 1))
+        # Compiled to C like the engine's functions (same numbers, about 4x faster).
+        self._fixed = BufferedFunction(compile_function(
+            discrete_step_function(model, step_s, substeps)))
+        self._variable = BufferedFunction(compile_function(discrete_step_function(model, None, 1)))
         #: Impulse delivered by the pulses in excess of the commanded mean thrust [N s]:
         #: integral of (T_pulse - T_mean) dt since the start, a bounded sawtooth.
         self.impulse_excess_Ns = 0.0
