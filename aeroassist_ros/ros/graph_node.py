@@ -197,6 +197,19 @@ class GraphNode:
             self._executor.add_node(self.node)
         self._executor.spin_once(timeout_sec=timeout_s)
 
+    def idle(self, period_s: float = 0.1) -> None:
+        """
+        Sleep ``period_s``, then serve the callbacks that became ready meanwhile.
+
+        For a node with nothing to do while the lockstep runs: waiting in the executor would
+        wake it at every ``/clock`` of its sim-time subscription (``use_sim_time``), about
+        0.4 ms of CPU per step taken from the lockstep's two processes (measured on 2 cores);
+        this way its clock is updated ``1 / period_s`` times per second of wall time.
+        """
+        time.sleep(period_s)
+        for _ in range(4):  # a parameter request, the clock, a latched input, a service
+            self.spin_once(0.0)
+
     def wait_latched(self, topic: str, timeout_s: float, what: str) -> Any | None:
         """
         Subscribe to a transient-local topic of the contract and wait for its message.

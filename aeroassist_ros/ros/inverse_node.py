@@ -283,7 +283,7 @@ def _run(gn: GraphNode) -> int:
     else:
         message = f'stopped by {gn.stop.signal_name} after {message}'
     while not gn.stop.requested:
-        gn.spin_once(0.1)
+        gn.idle(0.1)
         gn.maybe_report(level, message)
     gn.final = (level, message)
     return EXIT_OK

@@ -146,7 +146,7 @@ def _run(gn: GraphNode) -> int:
     gn.report('OK', message, scenario=scenario.name, kind=scenario.kind,
               outputs=','.join(profile), samples=samples, plan_time_s=plan_time, **values)
     while not gn.stop.requested:
-        gn.spin_once(0.1)
+        gn.idle(0.1)
         gn.maybe_report('OK', message)
     gn.final = ('OK', f'stopped by {gn.stop.signal_name} ({message})')
     return EXIT_OK
