@@ -167,6 +167,43 @@ def test_the_bag_reads_back_identically_with_three_readers(runs):
     assert len(ours['/state/vector']) == STEPS + 1
 
 
+def test_the_state_views_in_the_bag_are_the_state_vector(runs):
+    """Odometry, NavSatFix and the flight vector (serialized by codecs) match state/vector."""
+    from aeroassist_ros.core.frames import dcm_from_quaternion
+    from scipy.spatial.transform import Rotation
+
+    by_topic = {}
+    with BagReader(runs['case1'] / 'graph' / 'bag') as reader:
+        for m in reader.messages(['/state/vector', '/state/odometry', '/state/navsat',
+                                  '/state/flight']):
+            by_topic.setdefault(m.topic, {})[_stamp(m.message)] = m.message
+    states = by_topic['/state/vector']
+    assert set(states) == set(by_topic['/state/odometry']) == set(by_topic['/state/navsat'])
+    for stamp in sorted(states)[::37]:
+        x = np.array(states[stamp].position[:14])
+        odometry = by_topic['/state/odometry'][stamp]
+        assert (odometry.header.frame_id, odometry.child_frame_id) == ('earth', 'base_link')
+        p = odometry.pose.pose.position
+        assert [p.x, p.y, p.z] == list(x[0:3])
+        dcm_BE = np.asarray(dcm_from_quaternion(x[6:10] / np.linalg.norm(x[6:10])))
+        q = odometry.pose.pose.orientation
+        flu_in_earth = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
+        # FLU x = FRD x; FLU z = -FRD z (REP-103), in ECEF components.
+        np.testing.assert_allclose(flu_in_earth[:, 0], dcm_BE[0], atol=1e-12)
+        np.testing.assert_allclose(flu_in_earth[:, 2], -dcm_BE[2], atol=1e-12)
+        v_B = dcm_BE @ x[3:6]
+        linear = odometry.twist.twist.linear
+        np.testing.assert_allclose([linear.x, linear.y, linear.z], v_B * [1, -1, -1],
+                                   rtol=1e-12, atol=1e-9)
+        flight = by_topic['/state/flight'][stamp]
+        values = dict(zip(flight.name, flight.position))
+        navsat = by_topic['/state/navsat'][stamp]
+        assert navsat.latitude == pytest.approx(np.degrees(values['latitude']), abs=1e-12)
+        assert navsat.longitude == pytest.approx(np.degrees(values['longitude']), abs=1e-12)
+        assert navsat.altitude == values['altitude']
+        assert values['speed'] == pytest.approx(np.linalg.norm(x[3:6]), rel=1e-12)
+
+
 def test_a_bad_override_is_reported_before_any_node_starts(tmp_path):
     for item, words in (('inverse.step_s=-1', ['inverse.step_s', 'below the minimum']),
                         ('dynamics.lockstep.real_time_factor=-2',
