@@ -38,6 +38,12 @@ Messages (DESIGN.md section 2, "Messages")
     - a node's status (level, message, named values) <-> ``diagnostic_msgs/DiagnosticArray``
       with one ``DiagnosticStatus`` named after the node; values are text (floats with 17
       significant digits, so they read back exactly).
+
+Serialized messages (the per-step traffic of the lockstep)
+    :class:`FixedLayoutCodec` (and :func:`joint_state_codec`, :func:`odometry_codec`,
+    :func:`navsat_codec`, :func:`clock_codec`) give the CDR bytes of the messages above directly
+    from the stamp and the values, for a run whose names and frame ids do not change; the
+    bytes decode to the same messages as the object path (tests: rclpy, rosbags, mcap).
 """
 
 from __future__ import annotations
