@@ -204,6 +204,50 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
         assert values['speed'] == pytest.approx(np.linalg.norm(x[3:6]), rel=1e-12)
 
 
+@pytest.mark.parametrize('name, redundant', [('case1_onoff', False), ('case3_redundant', True)])
+def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
+    """Hits and misses (disturbed states) give the bytes a responder without prediction gives."""
+    from aeroassist_ros.core.inverse.engine import InverseSimulation
+    from aeroassist_ros.core.inverse.run import roll_law_gain, StepIntegrator
+    from aeroassist_ros.core.runner import build_model, surface_limits
+    from aeroassist_ros.ros.convert import joint_state_codec
+    from aeroassist_ros.ros.inverse_node import InverseResponder
+
+    scenario = load_scenario(name, ['inverse.duration_s=4'])
+    config = scenario.config.inverse
+    model = build_model(scenario.vehicle)
+    limits, rates = surface_limits(scenario.vehicle)
+    responders = []
+    for speculating in (False, True):
+        engine = InverseSimulation(config, model, limits, rates)
+        x0, u0 = engine.initial_state()
+        engine.chi0_1_s = roll_law_gain(config, model, x0, model.atmosphere)
+        integrator = StepIntegrator.for_problem(config, model) if speculating else None
+        responders.append(InverseResponder(engine, u0, model, integrator))
+    plain, speculative = responders
+    assert speculative.engine.redundant == redundant
+    dynamics = StepIntegrator.for_problem(config, model)
+    states = joint_state_codec(contract.STATE_VECTOR_NAMES)
+    controls = joint_state_codec(plain.control_names)
+    x = x0
+    for k in range(plain.n_steps + 1):
+        if k % 7 == 3:  # a disturbance the prediction cannot know: the next step is a miss
+            x = x.copy()
+            x[3] += 1e-3
+        data = states.encode(k * DT_NS, [*x, dynamics.impulse_excess_Ns, float(k)])
+        replies = [r.compute(data, k * DT_NS) for r in responders]
+        assert replies[0] == replies[1], k
+        if replies[0] is None:
+            break
+        assert plain.commands() == speculative.commands(), k
+        speculative.speculate()
+        _, u = controls.values(replies[0], 'controls')
+        x = dynamics.step(x, u[:4], k * plain.dt, u[4] if plain.pulsed else 0.0)
+    assert speculative.done and plain.done
+    assert speculative.speculation_misses == len(range(3, plain.n_steps, 7))
+    assert speculative.speculation_hits == plain.n_steps - 1 - speculative.speculation_misses
+
+
 def test_a_bad_override_is_reported_before_any_node_starts(tmp_path):
     for item, words in (('inverse.step_s=-1', ['inverse.step_s', 'below the minimum']),
                         ('dynamics.lockstep.real_time_factor=-2',

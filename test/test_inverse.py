@@ -201,3 +201,26 @@ def test_pulse_train_mean_thrust_and_count():
         train.segments(0.0, 0.1, 51.0)
     with pytest.raises(ValueError, match='frequency must be finite'):
         train.segments(0.0, 0.1, float('nan'))
+
+
+def test_an_engine_restored_from_a_snapshot_steps_as_if_nothing_happened():
+    scenario = load_scenario('case3_nominal', ['inverse.duration_s=2'])
+    config = scenario.config.inverse
+    model = build_model(scenario.vehicle)
+    limits, rates = surface_limits(scenario.vehicle)
+    engine = InverseSimulation(config, model, limits, rates)
+    x, u = engine.initial_state()
+    engine.chi0_1_s = roll_law_gain(config, model, x, model.atmosphere)
+    first = engine.step(0.0, x, u, 0)
+    saved = engine.snapshot()
+    reference = engine.step(config.step_s, x, first.u, 1)
+    engine.restore(saved)
+    disturbed = x.copy()
+    disturbed[10:13] += 0.05  # a different step in between changes what it leaves behind
+    detour = engine.step(config.step_s, disturbed, first.u, 1)
+    assert not np.array_equal(detour.u, reference.u)
+    engine.restore(saved)
+    again = engine.step(config.step_s, x, first.u, 1)
+    np.testing.assert_array_equal(again.u, reference.u)
+    np.testing.assert_array_equal(again.pseudo_controls, reference.pseudo_controls)
+    assert (again.cost, again.residual) == (reference.cost, reference.residual)

@@ -53,7 +53,6 @@ from ..core.eom.common import BufferedFunction
 from ..core.frames import dcm_from_quaternion
 from ..core.inverse.run import StepIntegrator
 from ..core.params import param
-from ..core.pulses import PulseTrain
 from ..core.runner import build_model
 
 __all__ = ['DynamicsNodeConfig', 'StateViews', 'heating_function', 'main']
@@ -174,10 +173,8 @@ def _run(gn: GraphNode) -> int:
     dt = config.step_s
     n_steps = int(round(config.duration_s / dt))
     dt_ns = convert.nanoseconds_from_seconds(dt)
-    propulsion = model.propulsion
     pulsed = config.controls.thrust_mode == 'pulses'
-    pulses = PulseTrain(propulsion.pulse_thrust_N, propulsion.pulse_width_s) if pulsed else None
-    integrator = StepIntegrator(model, dt, config.integration_substeps, pulses)
+    integrator = StepIntegrator.for_problem(config, model)
     views = StateViews(model, scenario.vehicle)
     controls = convert.joint_state_codec(control_names(config.controls.thrust_mode))
     state_codec = convert.joint_state_codec(STATE_VECTOR_NAMES)

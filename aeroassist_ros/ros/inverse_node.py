@@ -15,7 +15,9 @@ every ``state/vector`` of the lockstep (:class:`~aeroassist_ros.ros.lockstep.Loc
 with ``controls`` stamped like the state: ``engine.step(t_k, x_k, u_(k-1), k, impulse_excess)``
 with t_k = k dt from the step index in the state, so the numbers are those of the core-only
 run. Off the critical path (while the dynamics node integrates) it publishes the step's
-``guidance/commands``. The final state of the run (step = number of steps) gets no reply.
+``guidance/commands`` and, with ``speculate``, computes the next step ahead on the state the
+dynamics node will send (see :class:`InverseResponder`). The final state of the run (step =
+number of steps) gets no reply.
 
 Topics (see :mod:`.contract`):
 subscribes ``guidance/profile`` (latched), ``state/vector``; publishes ``initial_state``
@@ -43,7 +45,7 @@ from .lockstep import LockstepClient, LockstepError
 from ..core.eom.common import BufferedFunction
 from ..core.inverse.config import InverseConfig
 from ..core.inverse.engine import InverseSimulation, StepResult
-from ..core.inverse.run import roll_law_gain
+from ..core.inverse.run import roll_law_gain, StepIntegrator
 from ..core.params import param
 from ..core.runner import build_model, surface_limits
 
@@ -67,6 +69,13 @@ class InverseNodeConfig(LockstepNodeConfig):
         60.0, unit='s', minimum=0.0, maximum=86400.0,
         description='Longest wait for the next state once the run started (the dynamics node '
                     'stopped or is stuck); 0: no limit. Raise it for slow real-time factors')
+    speculate: bool = param(
+        True, unit='',
+        description="After answering a state, predict the next one with the dynamics node's "
+                    'integrator and compute its controls while the dynamics node integrates; a '
+                    'prediction that differs in any bit from the state received is discarded '
+                    'and the controls computed from the state received, so the replies are the '
+                    'same either way (only sooner)')
 
 
 #: Parameters that may be set while the node runs.
@@ -94,11 +103,30 @@ class InverseResponder:
         The trimmed initial control (the u_prev of step 0).
     model
         The rigid-body model (for the outputs of the roll-rate law's desired value).
+    integrator
+        The dynamics node's step integrator (:meth:`StepIntegrator.for_problem` of the same
+        problem), to predict the next state (:meth:`speculate`); None: no prediction.
+
+    Speculation: :meth:`speculate`, called once a step is answered (while the dynamics node
+    integrates it), integrates the state just answered under its controls, exactly as the
+    dynamics node will, and runs the engine's next step on the predicted state. When the next
+    state arrives, the prediction is used only if all 16 values (state, impulse excess, step)
+    are equal to the bit; otherwise the engine is restored to its state before the prediction
+    (:meth:`InverseSimulation.restore`) and the step computed from the state received. The
+    engine's step is a function of the state and of what the previous step left, so the
+    replies are the same with or without speculation (a test feeds both perturbed and exact
+    states and compares).
 
     """
 
-    def __init__(self, engine: InverseSimulation, u0: np.ndarray, model: Any) -> None:
+    def __init__(self, engine: InverseSimulation, u0: np.ndarray, model: Any,
+                 integrator: StepIntegrator | None = None) -> None:
         self.engine = engine
+        self.integrator = integrator
+        self.speculation_hits = 0
+        self.speculation_misses = 0
+        self._speculation: _Speculation | None = None
+        self._excess = 0.0
         config = engine.config
         self.dt = config.step_s
         self.n_steps = int(round(config.duration_s / self.dt))
@@ -145,9 +173,18 @@ class InverseResponder:
                                 'was expected')
         t = k * self.dt
         self._state = values[:14]
-        tick = time.perf_counter()
-        result = self.engine.step(t, self._state, self.u, k, float(values[14]))
-        self.engine_time_s += time.perf_counter() - tick
+        self._excess = float(values[14])
+        guess, self._speculation = self._speculation, None
+        if guess is not None and guess.step == k and np.array_equal(guess.values, values):
+            result = guess.result
+            self.speculation_hits += 1
+        else:
+            if guess is not None:
+                self.engine.restore(guess.before)
+                self.speculation_misses += 1
+            tick = time.perf_counter()
+            result = self.engine.step(t, self._state, self.u, k, self._excess)
+            self.engine_time_s += time.perf_counter() - tick
         self.u = result.u
         self.last = result
         self.next_step = k + 1
@@ -157,6 +194,30 @@ class InverseResponder:
             if name in self.saturation:
                 self.saturation[name] += 1
         return self._controls.encode(stamp_ns, [*result.u, result.thrust_command])
+
+    def speculate(self) -> None:
+        """Predict the next state and compute its step ahead (see the class notes)."""
+        k = self.next_step
+        result = self.last
+        if self.integrator is None or result is None or k >= self.n_steps:
+            return
+        tick = time.perf_counter()
+        before = self.engine.snapshot()
+        try:
+            self.integrator.impulse_excess_Ns = self._excess
+            x_next = self.integrator.step(self._state, result.u, (k - 1) * self.dt,
+                                          result.thrust_command if self.pulsed else 0.0)
+            excess = self.integrator.impulse_excess_Ns
+            values = np.concatenate([x_next, [excess, float(k)]])
+            guess = self.engine.step(k * self.dt, x_next, self.u, k, excess)
+        except (ArithmeticError, ValueError, RuntimeError, np.linalg.LinAlgError):
+            # The dynamics node will meet the same trouble, or send another state: either
+            # way the step is computed when the state comes.
+            self.engine.restore(before)
+            return
+        finally:
+            self.engine_time_s += time.perf_counter() - tick
+        self._speculation = _Speculation(k, values, guess, before)
 
     def commands(self) -> bytes:
         """Serialize the ``guidance/commands`` of the step just answered, stamped like it."""
@@ -173,6 +234,18 @@ class InverseResponder:
         values = [*result.pseudo_controls, *result.rate_command, *desired, result.cost,
                   float(result.iterations), result.residual, *saturated]
         return self._commands.encode(self.t_ns, values)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Speculation:
+    """A step computed ahead on a predicted state."""
+
+    step: int
+    #: The predicted ``state/vector`` values (14 states, impulse excess, step).
+    values: np.ndarray
+    result: StepResult
+    #: The engine's state before the step (to take it back).
+    before: dict[str, Any]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -246,7 +319,8 @@ def _run(gn: GraphNode) -> int:
     x0, u0 = engine.initial_state()
     engine.chi0_1_s = roll_law_gain(config, model, x0, model.atmosphere)  # type: ignore[arg-type]
     build_time = time.perf_counter() - started
-    responder = InverseResponder(engine, u0, model)
+    integrator = StepIntegrator.for_problem(config, model) if cfg.speculate else None
+    responder = InverseResponder(engine, u0, model, integrator)
     gn.publisher('initial_state')
     gn.publish('initial_state', state_message(x0, 0.0, 0, 0))
     gn.log.info(f'{scenario.name}: engine built and trimmed in {build_time:.2f} s; '
@@ -260,6 +334,7 @@ def _run(gn: GraphNode) -> int:
         if time.monotonic() - gn._last_status >= gn.config.status_period_s:
             level, message, values = _progress(responder)
             gn.report(level, message, **values)
+        responder.speculate()
 
     client = LockstepClient(gn.node, 'state/vector', JointState, 'controls', JointState,
                             responder.compute, cfg.lockstep, stop=gn.stop,
@@ -299,7 +374,9 @@ def _progress(responder: InverseResponder) -> tuple[str, str, dict[str, Any]]:
         text += ', saturated ' + ', '.join(f'{k} {v}x' for k, v in saturated.items())
     values: dict[str, Any] = {'step': steps, 'steps': responder.n_steps,
                               'engine_time_s': engine_s,
-                              'engine_steps_per_s': steps / engine_s if engine_s else 0.0}
+                              'engine_steps_per_s': steps / engine_s if engine_s else 0.0,
+                              'speculation_hits': responder.speculation_hits,
+                              'speculation_misses': responder.speculation_misses}
     values.update({f'saturated/{k}': v for k, v in responder.saturation.items()})
     return level, text, values
 

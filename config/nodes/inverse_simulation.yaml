@@ -7,6 +7,7 @@
     recorder_subscribers: 1        # readers each published topic needs before the first step
     profile_timeout_s: 600.0       # wait for guidance/profile (profile laws: the planner solves)
     state_timeout_s: 60.0          # no next state for this long ends the run (0: no limit)
+    speculate: true                # compute the next step ahead on the predicted state
     status_period_s: 1.0
     lockstep:
       reply_timeout_s: 5.0

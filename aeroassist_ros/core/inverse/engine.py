@@ -817,6 +817,29 @@ class InverseSimulation:
         self._delta_prev = None
         self._direction = None
 
+    def snapshot(self) -> dict[str, Any]:
+        """
+        Copy what one :meth:`step` carries into the next (to try a step and take it back).
+
+        The previous solution and deflections, the inclination direction, the filtered surface
+        forces and the c.g. level's last Jacobian: :meth:`restore` of a snapshot taken before
+        a step makes the engine give, for any next step, what it would have given without it.
+        """
+        return {name: _copied(getattr(self, name)) for name in _CARRIED}
+
+    def restore(self, snapshot: dict[str, Any]) -> None:
+        """Return to the state of a :meth:`snapshot`."""
+        for name in _CARRIED:
+            setattr(self, name, _copied(snapshot[name]))
+
+
+#: Attributes of InverseSimulation that one step leaves for the next.
+_CARRIED = ('_w_prev', '_delta_prev', '_direction', '_surface', '_cg_jacobian', '_cg_seed')
+
+
+def _copied(value: Any) -> Any:
+    return value.copy() if isinstance(value, np.ndarray) else value
+
 
 def _time_derivatives(expression: ca.SX, t: ca.SX, order: int) -> list[ca.SX]:
     """Return [y, y', ..., y^(order)] of an expression of time (CasADi AD)."""

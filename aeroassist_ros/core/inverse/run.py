@@ -100,6 +100,14 @@ class StepIntegrator:
         #: integral of (T_pulse - T_mean) dt since the start, a bounded sawtooth.
         self.impulse_excess_Ns = 0.0
 
+    @classmethod
+    def for_problem(cls, config: InverseConfig, model: RigidBodyModel) -> StepIntegrator:
+        """Build the integrator of a declared problem: its step, substeps and thrust mode."""
+        propulsion = model.propulsion
+        pulses = (PulseTrain(propulsion.pulse_thrust_N, propulsion.pulse_width_s)
+                  if config.controls.thrust_mode == 'pulses' else None)
+        return cls(model, config.step_s, config.integration_substeps, pulses)
+
     def step(self, x: np.ndarray, u: np.ndarray, t_s: float,
              pulse_frequency_Hz: float = 0.0) -> np.ndarray:
         """State at t_s + step_s from ``x`` at t_s under ``u`` (thrust u[0] or pulses)."""
@@ -170,10 +178,8 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
     engine.chi0_1_s = roll_law_gain(config, model, x, atmosphere)
     dt = config.step_s
     n_steps = int(round(config.duration_s / dt))
-    propulsion = model.propulsion
     pulsed = config.controls.thrust_mode == 'pulses'
-    pulses = PulseTrain(propulsion.pulse_thrust_N, propulsion.pulse_width_s) if pulsed else None
-    integrator = StepIntegrator(model, dt, config.integration_substeps, pulses)
+    integrator = StepIntegrator.for_problem(config, model)
 
     states = np.zeros((n_steps + 1, 14))
     controls = np.zeros((n_steps, 4))
@@ -217,7 +223,8 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
                       desired=desired, achieved=achieved, outputs=outputs,
                       iterations=iterations, residuals=residuals, costs=costs,
                       saturation=saturation, wall_time_s=time.perf_counter() - started,
-                      engine_time_s=engine_time, pulses=pulses.pulses if pulses else 0)
+                      engine_time_s=engine_time,
+                      pulses=integrator.pulses.pulses if integrator.pulses else 0)
 
 
 def roll_law_gain(config: InverseConfig, model: RigidBodyModel, x0: np.ndarray,
