@@ -11,7 +11,7 @@ In one run, each figure the median of ``--runs`` runs:
 3. the graph in lockstep (``aeroassist_ros.ros.graph.run_graph``, four processes, recorded):
    steps/s of the dynamics node's loop, with where its time goes (integration, the other views
    of the state, publishing the request, waiting for the controls) and the inverse engine's
-   time per step; ratios to 1 and 2; and the messaging cost per step (graph step time less
+   time per step (its steps computed ahead on a predicted state count too); ratios to 1 and 2; and the messaging cost per step (graph step time less
    the core's per-step compute) against the ping-pong round trip;
 4. the recorder alone (``bench_recorder.py``'s): messages/s as fast as a publisher can, lost;
 5. the main job: ``aeroassist run`` with its default scenario (graph, bag, summary) as a
@@ -139,8 +139,9 @@ def main() -> int:
           f'of bare ping-pong')
     print(f'  dynamics node per step: integrate {parts["integrate"]:.2f} ms, other views of '
           f'the state {parts["views"]:.2f} ms, publish /clock + state {parts["request"]:.2f} ms,'
-          f' wait for the controls {parts["wait"]:.2f} ms (inverse engine {graph_engine:.2f} ms '
-          'of it)')
+          f' wait for the controls {parts["wait"]:.2f} ms; inverse engine '
+          f'{graph_engine:.2f} ms per step (with speculation, mostly computed ahead while the '
+          'dynamics node integrates and publishes)')
     print(f'  messaging cost per step (graph step - core step): {messaging_ms:.2f} ms, '
           f'{messaging_ms / (1e3 / bare_rate):.1f}x a bare round trip; lockstep rate without '
           f'the compute: {1e3 / messaging_ms:,.0f} steps/s = '
