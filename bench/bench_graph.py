@@ -11,8 +11,9 @@ In one run, each figure the median of ``--runs`` runs:
 3. the graph in lockstep (``aeroassist_ros.ros.graph.run_graph``, four processes, recorded):
    steps/s of the dynamics node's loop, with where its time goes (integration, the other views
    of the state, publishing the request, waiting for the controls) and the inverse engine's
-   time per step (its steps computed ahead on a predicted state count too); ratios to 1 and 2; and the messaging cost per step (graph step time less
-   the core's per-step compute) against the ping-pong round trip;
+   time per step (its steps computed ahead on a predicted state count too); ratios to 1
+   and 2; and the messaging cost per step (graph step time less the core's per-step
+   compute) against the ping-pong round trip;
 4. the recorder alone (``bench_recorder.py``'s): messages/s as fast as a publisher can, lost;
 5. the main job: ``aeroassist run`` with its default scenario (graph, bag, summary) as a
    command, wall time, and each node's peak resident memory.
