@@ -246,6 +246,36 @@ def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
     assert speculative.done and plain.done
     assert speculative.speculation_misses == len(range(3, plain.n_steps, 7))
     assert speculative.speculation_hits == plain.n_steps - 1 - speculative.speculation_misses
+    assert not speculative.speculation_given_up
+
+
+def test_speculation_gives_up_on_states_it_never_predicts():
+    from aeroassist_ros.core.inverse.engine import InverseSimulation
+    from aeroassist_ros.core.inverse.run import roll_law_gain, StepIntegrator
+    from aeroassist_ros.core.runner import build_model, surface_limits
+    from aeroassist_ros.ros.convert import joint_state_codec
+    from aeroassist_ros.ros.inverse_node import InverseResponder
+
+    scenario = load_scenario('case1', ['inverse.duration_s=3'])
+    config = scenario.config.inverse
+    model = build_model(scenario.vehicle)
+    limits, rates = surface_limits(scenario.vehicle)
+    engine = InverseSimulation(config, model, limits, rates)
+    x, u0 = engine.initial_state()
+    engine.chi0_1_s = roll_law_gain(config, model, x, model.atmosphere)
+    dynamics = StepIntegrator.for_problem(config, model)
+    responder = InverseResponder(engine, u0, model, StepIntegrator.for_problem(config, model))
+    states = joint_state_codec(contract.STATE_VECTOR_NAMES)
+    controls = joint_state_codec(responder.control_names)
+    for k in range(responder.n_steps):
+        reply = responder.compute(states.encode(k * DT_NS, [*x, 0.0, float(k)]), k * DT_NS)
+        responder.speculate()
+        _, u = controls.values(reply, 'controls')
+        x = dynamics.step(x, u[:4], k * responder.dt)
+        x[2] += 1e-6  # a dynamics the prediction does not know
+    limit = InverseResponder.MISSES_TO_GIVE_UP
+    assert responder.speculation_misses == limit and responder.integrator is None
+    assert f'{limit} predicted states in a row differed' in responder.speculation_given_up
 
 
 def test_a_bad_override_is_reported_before_any_node_starts(tmp_path):

@@ -115,9 +115,14 @@ class InverseResponder:
     (:meth:`InverseSimulation.restore`) and the step computed from the state received. The
     engine's step is a function of the state and of what the previous step left, so the
     replies are the same with or without speculation (a test feeds both perturbed and exact
-    states and compares).
+    states and compares). After ``MISSES_TO_GIVE_UP`` misses in a row (a dynamics node whose
+    states this integrator does not reproduce) it stops predicting: a miss costs a step of
+    work for nothing.
 
     """
+
+    #: Misses in a row after which :meth:`speculate` gives up.
+    MISSES_TO_GIVE_UP = 10
 
     def __init__(self, engine: InverseSimulation, u0: np.ndarray, model: Any,
                  integrator: StepIntegrator | None = None) -> None:
@@ -125,6 +130,9 @@ class InverseResponder:
         self.integrator = integrator
         self.speculation_hits = 0
         self.speculation_misses = 0
+        #: Set when speculation was given up (the reason, for the log and the status).
+        self.speculation_given_up = ''
+        self._misses_in_row = 0
         self._speculation: _Speculation | None = None
         self._excess = 0.0
         config = engine.config
@@ -178,10 +186,17 @@ class InverseResponder:
         if guess is not None and guess.step == k and np.array_equal(guess.values, values):
             result = guess.result
             self.speculation_hits += 1
+            self._misses_in_row = 0
         else:
             if guess is not None:
                 self.engine.restore(guess.before)
                 self.speculation_misses += 1
+                self._misses_in_row += 1
+                if self._misses_in_row >= self.MISSES_TO_GIVE_UP:
+                    self.integrator = None
+                    self.speculation_given_up = (
+                        f'{self._misses_in_row} predicted states in a row differed from the '
+                        f'states received (last at step {k}): no more prediction')
             tick = time.perf_counter()
             result = self.engine.step(t, self._state, self.u, k, self._excess)
             self.engine_time_s += time.perf_counter() - tick
@@ -327,6 +342,8 @@ def _run(gn: GraphNode) -> int:
                 f'{responder.n_steps} steps of {responder.dt} s')
     gn.publisher('guidance/commands')
 
+    warned: list[bool] = []
+
     def after_reply(request: Any, reply: Any) -> None:
         gn.count('controls')
         gn.sim_time_s = responder._t
@@ -334,6 +351,9 @@ def _run(gn: GraphNode) -> int:
         if time.monotonic() - gn._last_status >= gn.config.status_period_s:
             level, message, values = _progress(responder)
             gn.report(level, message, **values)
+        if responder.speculation_given_up and not warned:
+            warned.append(True)
+            gn.log.warning(f'speculation: {responder.speculation_given_up}')
         responder.speculate()
 
     client = LockstepClient(gn.node, 'state/vector', JointState, 'controls', JointState,
@@ -377,6 +397,8 @@ def _progress(responder: InverseResponder) -> tuple[str, str, dict[str, Any]]:
                               'engine_steps_per_s': steps / engine_s if engine_s else 0.0,
                               'speculation_hits': responder.speculation_hits,
                               'speculation_misses': responder.speculation_misses}
+    if responder.speculation_given_up:
+        values['speculation_given_up'] = responder.speculation_given_up
     values.update({f'saturated/{k}': v for k, v in responder.saturation.items()})
     return level, text, values
 
