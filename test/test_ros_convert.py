@@ -348,3 +348,18 @@ def test_a_codec_refuses_values_that_are_not_one_block():
                           effort=[float(values[1])])
     with pytest.raises(ValueError, match='not one contiguous float64 block'):
         cv.FixedLayoutCodec(split, 2)
+
+
+def test_odometry_of_a_core_state_equals_the_checked_path():
+    from aeroassist_ros.core.frames import dcm_from_quaternion
+    rng = np.random.default_rng(11)
+    for _ in range(50):
+        q = rng.normal(size=4)
+        q *= (1.0 + 1e-9) / np.linalg.norm(q)  # |q| drifts a little over a run
+        x = np.concatenate([rng.normal(size=3) * 6.5e6, rng.normal(size=3) * 7e3, q,
+                            rng.normal(size=3) * 0.1, [9000.0]])
+        dcm_BE = np.asarray(dcm_from_quaternion(q / np.linalg.norm(q)))
+        checked = cv.odometry_values(x[0:3], dcm_BE, dcm_BE @ x[3:6], x[10:13])
+        fast = cv.odometry_values_of_state(x)
+        np.testing.assert_allclose(fast, checked, rtol=1e-14, atol=1e-12)
+        assert fast[6] >= 0.0

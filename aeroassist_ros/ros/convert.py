@@ -78,7 +78,7 @@ __all__ = [
     'VehicleState', 'odometry_from_state', 'state_from_odometry',
     'navsat_from_position', 'position_from_navsat',
     'stamp_of_cdr', 'FixedLayoutCodec', 'JointStateCodec', 'joint_state_codec', 'clock_codec',
-    'ODOMETRY_VALUES', 'odometry_values', 'odometry_codec',
+    'ODOMETRY_VALUES', 'odometry_values', 'odometry_values_of_state', 'odometry_codec',
     'NAVSAT_VALUES', 'navsat_values', 'navsat_codec',
     'path_from_positions', 'positions_from_path',
     'STATUS_LEVELS', 'NodeStatus', 'diagnostic_array_from_status', 'status_from_diagnostic_array',
@@ -97,6 +97,7 @@ ENU_FROM_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
 
 _INT32_MIN, _INT32_MAX = -2**31, 2**31 - 1
 _STAMP_LE, _STAMP_BE = struct.Struct('<iI'), struct.Struct('>iI')
+_FLU_SIGNS = np.array([1.0, -1.0, -1.0])
 _EYE3 = np.eye(3)
 #: Tolerance on the norm of an incoming quaternion and the orthonormality of a DCM.
 _UNIT_TOLERANCE = 1e-6
@@ -771,6 +772,30 @@ def odometry_values(r_BE_E: Any, dcm_BE: Any, v_BE_B: Any, omega_BI_B: Any, *,
     values[3:7] = _quaternion_of_rotation(dcm.T @ FLU_FROM_FRD)
     values[43:46] = FLU_FROM_FRD @ v
     values[46:49] = FLU_FROM_FRD @ omega_BE_B
+    return values
+
+
+def odometry_values_of_state(x: np.ndarray, *,
+                             earth_rate_rad_s: float = EARTH_ROTATION_RATE_RAD_S) -> np.ndarray:
+    """
+    :func:`odometry_values` of a core rigid-body state, the fast way (the dynamics node's).
+
+    ``x`` = (r_BE_E [m], v_BE_E [m/s], q_BE scalar first, omega_BI_B [rad/s], mass [kg]) as
+    integrated by the core, finite (the caller checks). The orientation comes straight from
+    the quaternion: q_BE is, as a Hamilton quaternion, the rotation taking body FRD to ECEF
+    components (Stevens & Lewis Eq. 1.8-16 gives its transpose), and FLU = FRD turned by pi
+    about x, so the ROS quaternion (x, y, z, w) is (q0, q3, -q2, -q1), with w >= 0. Equal to
+    the checked path to rounding (a test compares them).
+    """
+    from ..core.frames import dcm_from_quaternion as dcm_of_core_quaternion
+    q = x[6:10] / math.sqrt(float(x[6:10] @ x[6:10]))
+    dcm_BE = np.asarray(dcm_of_core_quaternion(q), dtype=float)
+    values = np.zeros(ODOMETRY_VALUES)
+    values[0:3] = x[0:3]
+    sign = -1.0 if q[1] > 0.0 else 1.0  # w = -q1 must not be negative
+    values[3:7] = (sign * q[0], sign * q[3], -sign * q[2], -sign * q[1])
+    values[43:46] = (dcm_BE @ x[3:6]) * _FLU_SIGNS
+    values[46:49] = (x[10:13] - dcm_BE[:, 2] * float(earth_rate_rad_s)) * _FLU_SIGNS
     return values
 
 

@@ -36,7 +36,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 import dataclasses
-import math
 import sys
 import time
 from typing import Any
@@ -49,8 +48,8 @@ from .graph_node import (EXIT_OK, GraphNode, LockstepNodeConfig, main as node_ma
                          stop_exit_code)
 from .inverse_node import graph_problem
 from .lockstep import LockstepServer, LockstepTimeout
+from ..core.compiled import compile_function
 from ..core.eom.common import BufferedFunction
-from ..core.frames import dcm_from_quaternion
 from ..core.inverse.run import StepIntegrator
 from ..core.params import param
 from ..core.runner import build_model
@@ -102,8 +101,10 @@ class StateViews:
         self.model = model
         self.vehicle = vehicle
         self.names = [*model.output_names, *FLIGHT_EXTRA_NAMES]
-        self._outputs = BufferedFunction(model.outputs_function())
-        self._heating = BufferedFunction(heating_function(vehicle, model.atmosphere))
+        # Compiled like the engine's functions: same numbers, a few times faster.
+        self._outputs = BufferedFunction(compile_function(model.outputs_function()))
+        self._heating = BufferedFunction(compile_function(heating_function(vehicle,
+                                                                           model.atmosphere)))
         index = model.output_names.index
         self._i = {name: index(name) for name in ('altitude', 'speed', 'latitude', 'longitude')}
         self._earth_rate = model.earth.rotation_rate_rad_s
@@ -124,10 +125,8 @@ class StateViews:
         values[self._n_outputs] = float(heat[0])
         values[self._n_outputs + 1] = float(wall[0])
         flight = self._flight.encode(t_ns, values)
-        q = x[6:10] / math.sqrt(float(x[6:10] @ x[6:10]))  # |q| drifts by ~1e-9 over a run
-        dcm_BE = np.asarray(dcm_from_quaternion(q), dtype=float)
-        odometry = self._odometry.encode(t_ns, convert.odometry_values(
-            x[0:3], dcm_BE, dcm_BE @ x[3:6], x[10:13], earth_rate_rad_s=self._earth_rate))
+        odometry = self._odometry.encode(t_ns, convert.odometry_values_of_state(
+            x, earth_rate_rad_s=self._earth_rate))
         navsat = self._navsat.encode(t_ns, convert.navsat_values(
             y[i['latitude']], y[i['longitude']], altitude))
         return flight, odometry, navsat
