@@ -105,7 +105,11 @@ def _bare_run(env: dict, round_trips: int) -> dict:
             raise RuntimeError(ping.stderr)
         return json.loads(ping.stdout.strip().splitlines()[-1])
     finally:
-        pong.wait(30)
+        try:
+            pong.wait(30)
+        except subprocess.TimeoutExpired:  # the ping side failed: do not leave it running
+            pong.kill()
+            pong.wait(30)
 
 
 def _lockstep_run(env: dict, steps: int) -> dict:
