@@ -224,3 +224,38 @@ def test_an_engine_restored_from_a_snapshot_steps_as_if_nothing_happened():
     np.testing.assert_array_equal(again.u, reference.u)
     np.testing.assert_array_equal(again.pseudo_controls, reference.pseudo_controls)
     assert (again.cost, again.residual) == (reference.cost, reference.residual)
+
+
+def test_the_redundant_problem_allocates_moments_in_one_compiled_call():
+    """Its attitude step (two Newton iterations, compiled) matches the iterative allocation."""
+    from aeroassist_ros.core.inverse.run import StepIntegrator
+    scenario = load_scenario('case3_redundant', ['inverse.duration_s=3'])
+    config = scenario.config.inverse
+    model = build_model(scenario.vehicle)
+    limits, rates = surface_limits(scenario.vehicle)
+    engine = InverseSimulation(config, model, limits, rates)
+    assert engine.redundant and engine._fused_attitude is not None
+    x, u = engine.initial_state()
+    engine.chi0_1_s = roll_law_gain(config, model, x, model.atmosphere)
+    integrator = StepIntegrator.for_problem(config, model)
+    fallbacks = []
+    iterative = engine.attitude_controls
+    engine.attitude_controls = lambda *a: fallbacks.append(a) or iterative(*a)
+    compiled_steps = 0
+    for k in range(30):
+        t = k * config.step_s
+        saved = engine.snapshot()
+        before = len(fallbacks)
+        compiled = engine.step(t, x, u, k)
+        compiled_steps += len(fallbacks) == before
+        engine.restore(saved)
+        kept, engine._fused_attitude = engine._fused_attitude, None
+        reference = engine.step(t, x, u, k)
+        engine._fused_attitude = kept
+        engine.restore(saved)
+        engine.step(t, x, u, k)
+        np.testing.assert_allclose(compiled.u[1:], reference.u[1:], atol=1e-7)
+        np.testing.assert_allclose(compiled.rate_command, reference.rate_command, atol=1e-9)
+        u = compiled.u
+        x = integrator.step(x, u, t)
+    assert compiled_steps >= 25, compiled_steps

@@ -193,6 +193,9 @@ class InverseSimulation:
         # call large (its compile time grows past a minute) for a small gain, so it keeps the
         # separate functions.
         self._fused = self._build_fused() if config.fused and not self.redundant else None
+        # Its attitude half alone is small: the redundant problem uses it after its KKT solve.
+        self._fused_attitude = (self._build_fused_attitude() if config.fused and self.redundant
+                                else None)
         self.turn_sign = 1.0
         self.max_pulse_frequency_Hz = min(model.propulsion.max_pulse_frequency_Hz,
                                           1.0 / model.propulsion.pulse_width_s)
@@ -429,8 +432,6 @@ class InverseSimulation:
         the convergence it reports and falls back to the iterative solvers when needed.
         """
         sx = self._sx
-        gains = self.config.attitude
-        dt = self.config.step_s
         laws = ca.SX.sym('laws', self._law_size)
         x = ca.SX.sym('x', 14)
         w0 = ca.SX.sym('w', self.n_unknowns)
@@ -454,8 +455,35 @@ class InverseSimulation:
         residual, cost, seed = sx['inverse_cg_final'](x_cg, w, d, laws, surface)
         z_rate = -ca.solve(jac, seed)[0:self.nz]
         # Attitude level (the same functions as attitude_controls).
+        delta, omega_cmd, moment_residual, at_bound = self._attitude_step(
+            x, u_prev, w[0:3], z_rate[0:3], chi0, delta_prev)
+        function = ca.Function(
+            'inverse_step', [laws, x, w0, d, u_prev, delta_prev, chi0, excess, surface],
+            [w, last, ca.mmax(ca.fabs(residual)), cost, z_rate, delta, omega_cmd,
+             moment_residual, at_bound, jac],
+            ['laws', 'x', 'w', 'd', 'u_prev', 'delta_prev', 'chi0', 'excess',
+             'delta_filtered'],
+            ['w_out', 'last_step', 'residual', 'cost', 'z_rate', 'delta', 'omega_cmd',
+             'moment_residual', 'at_bound', 'F_w'], {'cse': True})
+        if self.config.compile:
+            function = compile_function(function)
+        return BufferedFunction(function)
+
+    def _attitude_step(self, x: ca.SX, u_prev: ca.SX, angles_cmd: ca.SX, angle_rates_cmd: ca.SX,
+                       chi0: ca.SX, delta_prev: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        """
+        Build the attitude level of one step as expressions (fused step, redundant problem).
+
+        Rate commands, then two Newton iterations of the moment allocation within the
+        reachable deflections. Returns (deflections, commanded body rates, largest moment
+        residual [rad/s^2], at-bound flags); the residual is 0 without aerodynamic authority
+        (deflections held).
+        """
+        sx = self._sx
+        gains = self.config.attitude
+        dt = self.config.step_s
         rows, rhs, dynamic_pressure = sx['inverse_attitude_rates'](
-            x, self.rhs(x, u_prev), w[0:3], z_rate[0:3], chi0)
+            x, self.rhs(x, u_prev), angles_cmd, angle_rates_cmd, chi0)
         omega_cmd = ca.solve(rows, rhs)
         omega = x[10:13]
         inertia = ca.DM(self._inertia_B)
@@ -480,14 +508,26 @@ class InverseSimulation:
         delta = ca.if_else(authority, delta, start)
         moment_residual = ca.if_else(authority, moment_residual, 0.0)
         at_bound = ca.fmin(delta - lower, upper - delta) < 1e-12
+        return delta, omega_cmd, moment_residual, at_bound
+
+    def _build_fused_attitude(self) -> BufferedFunction:
+        """
+        Build the attitude half of the fused step alone, for the redundant problem.
+
+        Its c.g. level (Newton-KKT) stays iterative; this call replaces the iterative moment
+        allocation when its two Newton iterations converge, as in the fused step.
+        """
+        x = ca.SX.sym('x', 14)
+        u_prev = ca.SX.sym('u', 4)
+        angles = ca.SX.sym('angles', 3)
+        rates = ca.SX.sym('angle_rates', 3)
+        chi0 = ca.SX.sym('chi0')
+        delta_prev = ca.SX.sym('delta_prev', 3)
+        outputs = self._attitude_step(x, u_prev, angles, rates, chi0, delta_prev)
         function = ca.Function(
-            'inverse_step', [laws, x, w0, d, u_prev, delta_prev, chi0, excess, surface],
-            [w, last, ca.mmax(ca.fabs(residual)), cost, z_rate, delta, omega_cmd,
-             moment_residual, at_bound, jac],
-            ['laws', 'x', 'w', 'd', 'u_prev', 'delta_prev', 'chi0', 'excess',
-             'delta_filtered'],
-            ['w_out', 'last_step', 'residual', 'cost', 'z_rate', 'delta', 'omega_cmd',
-             'moment_residual', 'at_bound', 'F_w'], {'cse': True})
+            'inverse_attitude_step', [x, u_prev, angles, rates, chi0, delta_prev],
+            list(outputs), ['x', 'u_prev', 'angles', 'angle_rates', 'chi0', 'delta_prev'],
+            ['delta', 'omega_cmd', 'moment_residual', 'at_bound'], {'cse': True})
         if self.config.compile:
             function = compile_function(function)
         return BufferedFunction(function)
@@ -717,8 +757,16 @@ class InverseSimulation:
             fused = None
         self._w_prev = w
         z = w[:self.nz]
-        if fused is not None and fused[7][0] < 1e-9 and np.all(np.isfinite(fused[5])):
-            delta, omega_cmd = fused[5], fused[6]
+        attitude = None
+        if fused is not None:
+            attitude = fused[5], fused[6], fused[7]
+        elif self._fused_attitude is not None:
+            previous = (np.array(u_prev[1:4], dtype=float) if self._delta_prev is None
+                        else self._delta_prev)
+            attitude = self._fused_attitude(x, u_prev, z[0:3], z_rate[0:3], self.chi0_1_s,
+                                            previous)[0:3]
+        if attitude is not None and attitude[2][0] < 1e-9 and np.all(np.isfinite(attitude[0])):
+            delta, omega_cmd = attitude[0], attitude[1]
             self._delta_prev = delta.copy()
             saturated: list[str] = []
         else:
