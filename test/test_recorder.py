@@ -300,9 +300,10 @@ def test_offered_qos_yaml_is_rosbag2s():
 
 
 def test_sim_time_source_reads_the_clock_message():
-    from aeroassist_ros.ros.convert import clock_from_seconds
-    assert rec._clock_ns(serialize_message(clock_from_seconds(12.5))) == 12_500_000_000
-    assert rec._clock_ns(serialize_message(clock_from_seconds(-0.25))) == -250_000_000
+    # The recorder reads stamps with convert.stamp_of_cdr.
+    from aeroassist_ros.ros.convert import clock_from_seconds, stamp_of_cdr
+    assert stamp_of_cdr(serialize_message(clock_from_seconds(12.5))) == 12_500_000_000
+    assert stamp_of_cdr(serialize_message(clock_from_seconds(-0.25))) == -250_000_000
 
 
 def test_sim_time_source_logs_messages_at_the_latest_clock(node_processes, tmp_path):

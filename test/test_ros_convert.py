@@ -363,3 +363,9 @@ def test_odometry_of_a_core_state_equals_the_checked_path():
         fast = cv.odometry_values_of_state(x)
         np.testing.assert_allclose(fast, checked, rtol=1e-14, atol=1e-12)
         assert fast[6] >= 0.0
+
+
+def test_stamp_of_cdr_ignores_the_encapsulation_options():
+    # The options (bytes 2-3) carry the end padding; the stamp stays at offset 4.
+    data = b'\x00\x01\x00\x03' + (5).to_bytes(4, 'little') + (6).to_bytes(4, 'little') + bytes(3)
+    assert cv.stamp_of_cdr(data) == 5 * cv.NS_PER_S + 6

@@ -105,7 +105,8 @@ _UNIT_TOLERANCE = 1e-6
 
 # -- fixed-layout CDR (the per-step messages) ----------------------------------------------------
 
-#: CDR encapsulation headers (OMG DDS-XTypes 7.6.3.1.2): plain CDR, little / big endian.
+#: CDR encapsulation headers (OMG DDS-XTypes 7.6.3.1.2): plain CDR, little / big endian, with
+#: the options (the last two bytes) zero, as written here.
 _CDR_LE, _CDR_BE = b'\x00\x01\x00\x00', b'\x00\x00\x00\x00'
 #: Sentinel stamp used to locate the stamp in a prototype's serialization.
 _SENTINEL_SEC, _SENTINEL_NSEC = 0x5A3C1E2D, 0x2B3C4D5E
@@ -117,14 +118,16 @@ def stamp_of_cdr(data: bytes) -> int | None:
 
     Every stamped message (first field ``std_msgs/Header``) and ``rosgraph_msgs/Clock`` begin
     with the stamp, right after the 4-byte encapsulation header: int32 seconds, uint32
-    nanoseconds. Returns None for data that is not plain CDR or too short.
+    nanoseconds. The header's first two bytes say the representation; the last two are
+    options (end padding), which do not move the stamp. Returns None for data that is not
+    plain CDR or too short.
     """
     if len(data) < 12:
         return None
-    head = data[:4]
-    if head == _CDR_LE:
+    representation = data[:2]
+    if representation == _CDR_LE[:2]:
         sec, nanosec = _STAMP_LE.unpack_from(data, 4)
-    elif head == _CDR_BE:
+    elif representation == _CDR_BE[:2]:
         sec, nanosec = _STAMP_BE.unpack_from(data, 4)
     else:
         return None

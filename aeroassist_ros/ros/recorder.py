@@ -559,14 +559,6 @@ def leading_stamp(type_name: str) -> bool:
     return False
 
 
-def _clock_ns(data: bytes) -> int:
-    """Time of a serialized rosgraph_msgs/Clock (CDR: 4-byte header, int32 sec, uint32 ns)."""
-    little = data[1] == 1
-    sec = int.from_bytes(data[4:8], 'little' if little else 'big', signed=True)
-    nsec = int.from_bytes(data[8:12], 'little' if little else 'big')
-    return sec * 1_000_000_000 + nsec
-
-
 class Recorder:
     """
     Records topics of the ROS graph seen by ``node`` into a :class:`BagWriter`.
@@ -588,7 +580,9 @@ class Recorder:
 
     def __init__(self, node: Any, writer: BagWriter, *, topics: Sequence[str] = (),
                  record_all: bool = False, exclude: Sequence[str] = ()) -> None:
+        from .convert import stamp_of_cdr
         from .runtime import Inbox
+        self._stamp_of_cdr = stamp_of_cdr  # imported here: the module needs no message package
         self.node = node
         self.writer = writer
         self.config = writer.config
@@ -669,10 +663,13 @@ class Recorder:
 
     def _record(self, channel: int, is_clock: bool, data: bytes, info: dict[str, Any],
                 stamped: bool = False) -> None:
-        if is_clock:
-            self._sim_now_ns = _clock_ns(data)
+        # A leading Header or Time has the layout of a Clock; data that is not plain CDR
+        # (None) keeps the latest /clock.
+        stamp = self._stamp_of_cdr(data) if is_clock or stamped else None
+        if is_clock and stamp is not None:
+            self._sim_now_ns = stamp
         if stamped:
-            log_ns = _clock_ns(data)  # a leading Header or Time has the layout of a Clock
+            log_ns = self._sim_now_ns if stamp is None else stamp
         elif self.config.time_source == 'receive':
             log_ns = info['received_timestamp']
         else:
