@@ -106,8 +106,7 @@ def _publish_times(env: dict, subscribers: int, count: int, pause_s: float) -> d
 
 
 def _compute_times(count: int, pause_s: float) -> dict:
-    from aeroassist_ros.core.inverse.engine import InverseSimulation
-    from aeroassist_ros.core.inverse.run import roll_law_gain, StepIntegrator
+    from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
     from aeroassist_ros.core.runner import build_model, surface_limits
     from aeroassist_ros.core.scenarios import load_scenario
 
@@ -117,10 +116,8 @@ def _compute_times(count: int, pause_s: float) -> dict:
     limits, rates = surface_limits(scenario.vehicle)
     result = {}
     for label, pause in (('tight loop', 0.0), ('after a pause', pause_s)):
-        engine = InverseSimulation(config, model, limits, rates, None)
-        x, u = engine.initial_state()
-        engine.chi0_1_s = roll_law_gain(config, model, x, model.atmosphere)
-        integrator = StepIntegrator(model, config.step_s, config.integration_substeps, None)
+        engine, x, u = trimmed_engine(config, model, limits, rates)
+        integrator = StepIntegrator.for_problem(config, model)
         engine_s, integrate_s = [], []
         for k in range(count):
             t = k * config.step_s

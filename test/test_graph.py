@@ -207,8 +207,7 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
 @pytest.mark.parametrize('name, redundant', [('case1_onoff', False), ('case3_redundant', True)])
 def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
     """Hits and misses (disturbed states) give the bytes a responder without prediction gives."""
-    from aeroassist_ros.core.inverse.engine import InverseSimulation
-    from aeroassist_ros.core.inverse.run import roll_law_gain, StepIntegrator
+    from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
     from aeroassist_ros.core.runner import build_model, surface_limits
     from aeroassist_ros.ros.convert import joint_state_codec
     from aeroassist_ros.ros.inverse_node import InverseResponder
@@ -219,9 +218,7 @@ def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
     limits, rates = surface_limits(scenario.vehicle)
     responders = []
     for speculating in (False, True):
-        engine = InverseSimulation(config, model, limits, rates)
-        x0, u0 = engine.initial_state()
-        engine.chi0_1_s = roll_law_gain(config, model, x0, model.atmosphere)
+        engine, x0, u0 = trimmed_engine(config, model, limits, rates)
         integrator = StepIntegrator.for_problem(config, model) if speculating else None
         responders.append(InverseResponder(engine, u0, model, integrator))
     plain, speculative = responders
@@ -250,8 +247,7 @@ def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
 
 
 def test_speculation_gives_up_on_states_it_never_predicts():
-    from aeroassist_ros.core.inverse.engine import InverseSimulation
-    from aeroassist_ros.core.inverse.run import roll_law_gain, StepIntegrator
+    from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
     from aeroassist_ros.core.runner import build_model, surface_limits
     from aeroassist_ros.ros.convert import joint_state_codec
     from aeroassist_ros.ros.inverse_node import InverseResponder
@@ -260,9 +256,7 @@ def test_speculation_gives_up_on_states_it_never_predicts():
     config = scenario.config.inverse
     model = build_model(scenario.vehicle)
     limits, rates = surface_limits(scenario.vehicle)
-    engine = InverseSimulation(config, model, limits, rates)
-    x, u0 = engine.initial_state()
-    engine.chi0_1_s = roll_law_gain(config, model, x, model.atmosphere)
+    engine, x, u0 = trimmed_engine(config, model, limits, rates)
     dynamics = StepIntegrator.for_problem(config, model)
     responder = InverseResponder(engine, u0, model, StepIntegrator.for_problem(config, model))
     states = joint_state_codec(contract.STATE_VECTOR_NAMES)

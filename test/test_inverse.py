@@ -11,7 +11,8 @@ import math
 
 from aeroassist_ros.core.inverse import InverseConfig, InverseError
 from aeroassist_ros.core.inverse.engine import InverseSimulation
-from aeroassist_ros.core.inverse.run import chattering_index, roll_law_gain, run_inverse
+from aeroassist_ros.core.inverse.run import chattering_index, roll_law_gain, run_inverse, \
+    trimmed_engine
 from aeroassist_ros.core.params import ConfigError
 from aeroassist_ros.core.propagation import (PiecewiseConstantControls, propagate,
                                              PropagatorConfig)
@@ -208,9 +209,7 @@ def test_an_engine_restored_from_a_snapshot_steps_as_if_nothing_happened():
     config = scenario.config.inverse
     model = build_model(scenario.vehicle)
     limits, rates = surface_limits(scenario.vehicle)
-    engine = InverseSimulation(config, model, limits, rates)
-    x, u = engine.initial_state()
-    engine.chi0_1_s = roll_law_gain(config, model, x, model.atmosphere)
+    engine, x, u = trimmed_engine(config, model, limits, rates)
     first = engine.step(0.0, x, u, 0)
     saved = engine.snapshot()
     reference = engine.step(config.step_s, x, first.u, 1)
@@ -233,10 +232,8 @@ def test_the_redundant_problem_allocates_moments_in_one_compiled_call():
     config = scenario.config.inverse
     model = build_model(scenario.vehicle)
     limits, rates = surface_limits(scenario.vehicle)
-    engine = InverseSimulation(config, model, limits, rates)
+    engine, x, u = trimmed_engine(config, model, limits, rates)
     assert engine.redundant and engine._fused_attitude is not None
-    x, u = engine.initial_state()
-    engine.chi0_1_s = roll_law_gain(config, model, x, model.atmosphere)
     integrator = StepIntegrator.for_problem(config, model)
     fallbacks = []
     iterative = engine.attitude_controls

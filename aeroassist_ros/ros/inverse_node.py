@@ -45,7 +45,7 @@ from .lockstep import LockstepClient, LockstepError
 from ..core.eom.common import BufferedFunction
 from ..core.inverse.config import InverseConfig
 from ..core.inverse.engine import InverseSimulation, StepResult
-from ..core.inverse.run import roll_law_gain, StepIntegrator
+from ..core.inverse.run import StepIntegrator, trimmed_engine
 from ..core.params import param
 from ..core.runner import build_model, surface_limits
 
@@ -330,9 +330,7 @@ def _run(gn: GraphNode) -> int:
     started = time.perf_counter()
     model = build_model(scenario.vehicle)
     limits, rates = surface_limits(scenario.vehicle)
-    engine = InverseSimulation(config, model, limits, rates, profiles)
-    x0, u0 = engine.initial_state()
-    engine.chi0_1_s = roll_law_gain(config, model, x0, model.atmosphere)  # type: ignore[arg-type]
+    engine, x0, u0 = trimmed_engine(config, model, limits, rates, profiles)
     build_time = time.perf_counter() - started
     integrator = StepIntegrator.for_problem(config, model) if cfg.speculate else None
     responder = InverseResponder(engine, u0, model, integrator)

@@ -29,7 +29,7 @@ from ..interfaces import AtmosphereModel
 from ..propagation import discrete_step_function
 from ..pulses import PulseTrain
 
-__all__ = ['InverseRun', 'StepIntegrator', 'run_inverse', 'chattering_index']
+__all__ = ['InverseRun', 'StepIntegrator', 'trimmed_engine', 'run_inverse', 'chattering_index']
 
 #: Output name -> index in the rigid-body model's outputs (for the achieved values).
 _ACHIEVED = {'speed': 'speed', 'altitude': 'altitude', 'latitude': 'latitude',
@@ -142,6 +142,25 @@ def chattering_index(values: np.ndarray, span: float) -> float:
     return float(np.sqrt(np.mean(np.diff(values, 2) ** 2)) / (4.0 * span))
 
 
+def trimmed_engine(config: InverseConfig, model: RigidBodyModel,
+                   deflection_limits_rad: tuple[tuple[float, float], ...],
+                   deflection_rate_limits_rad_s: tuple[float, ...],
+                   profiles: dict[str, tuple[np.ndarray, np.ndarray]] | None = None
+                   ) -> tuple[InverseSimulation, np.ndarray, np.ndarray]:
+    """
+    Build the inverse simulation of ``config``, trimmed, with the roll-law gain set (eq. 2).
+
+    Returns ``(engine, x0, u0)``: the engine after :meth:`InverseSimulation.initial_state`,
+    the trimmed initial 6-DOF state and control. Arguments as for :func:`run_inverse`.
+    """
+    engine = InverseSimulation(config, model, deflection_limits_rad,
+                               deflection_rate_limits_rad_s, profiles)
+    atmosphere: AtmosphereModel = model.atmosphere  # type: ignore[assignment]
+    x0, u0 = engine.initial_state()
+    engine.chi0_1_s = roll_law_gain(config, model, x0, atmosphere)
+    return engine, x0, u0
+
+
 def run_inverse(config: InverseConfig, model: RigidBodyModel,
                 deflection_limits_rad: tuple[tuple[float, float], ...],
                 deflection_rate_limits_rad_s: tuple[float, ...],
@@ -171,11 +190,8 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
 
     """
     started = time.perf_counter()
-    engine = InverseSimulation(config, model, deflection_limits_rad,
-                               deflection_rate_limits_rad_s, profiles)
-    atmosphere: AtmosphereModel = model.atmosphere  # type: ignore[assignment]
-    x, u = engine.initial_state()
-    engine.chi0_1_s = roll_law_gain(config, model, x, atmosphere)
+    engine, x, u = trimmed_engine(config, model, deflection_limits_rad,
+                                  deflection_rate_limits_rad_s, profiles)
     dt = config.step_s
     n_steps = int(round(config.duration_s / dt))
     pulsed = config.controls.thrust_mode == 'pulses'
