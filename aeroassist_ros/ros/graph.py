@@ -371,7 +371,7 @@ def _optimal_summary(inner: dict[str, Any], planner: Any, start: float, config: 
     of the pass and the graph's keys.
     """
     import json
-    from ..core.summary import final_orbit
+    from ..core.planner.scenario import pass_summary
     plan = json.loads(planner.values['plan_summary']) if planner is not None and \
         'plan_summary' in planner.values else {}
     summary = {**inner, **plan}
@@ -380,17 +380,9 @@ def _optimal_summary(inner: dict[str, Any], planner: Any, start: float, config: 
         'description', 'engine_time_s', 'engine_steps_per_s', 'paper', 'bag', 'bag_messages',
         'bag_complete', 'real_time_factor', 'lockstep_steps_per_s', 'completed', 'run',
         'nodes', 'thrust_mode', 'step_s', 'outputs', 'redundancy')})
-    summary['inverse'] = {
-        'window_s': [start, start + config.duration_s],
-        'window_dynamic_pressure_Pa': scenario.config.inverse.window_dynamic_pressure_Pa,
-        'propellant_kg': inner['propellant_kg'],
-        'control_extremes': inner['control_extremes'],
-        'chattering_index': inner['chattering_index'],
-        'saturated_steps': inner['saturated_steps'],
-        'cost_integral': inner.get('cost_integral', 0.0),
-        'max_heat_rate_W_cm2': inner['max_heat_rate_W_cm2'],
-        'max_wall_temperature_K': inner['max_wall_temperature_K'],
-        'exit_orbit': final_orbit(histories['final_state'])}
+    summary['inverse'] = pass_summary(inner, start, config.duration_s,
+                                      scenario.config.inverse.window_dynamic_pressure_Pa,
+                                      histories['final_state'])
     if not plan:
         summary['plan'] = 'the planner status carried no plan summary'
     return summary

@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from .plane_change import PlaneChangeConfig, PlaneChangePlanner
+from ..frames import DEFAULT_EARTH, Earth
 from ..histories import from_inverse_run
 from ..inverse.config import AttitudeGains, CostConfig, InverseConfig
 from ..inverse.run import run_inverse
@@ -40,7 +41,7 @@ from ..scenarios import ScenarioHeader
 from ..summary import final_orbit, summarize
 
 __all__ = ['OptimalInverseSettings', 'OptimalScenario', 'inverse_config_for_plan',
-           'plan_profiles', 'run_optimal_scenario', 'window_of']
+           'pass_summary', 'plan_profiles', 'run_optimal_scenario', 'window_of']
 
 #: Planner profile -> inverse-simulation output (SI on both sides).
 _PROFILE_OUTPUTS = {'angle_of_attack_rad': 'angle_of_attack', 'bank_angle_rad': 'bank_angle',
@@ -160,6 +161,31 @@ def inverse_config_for_plan(settings: OptimalInverseSettings, profiles: dict[str
         'compile': settings.compile}, source='optimal scenario')
 
 
+def pass_summary(inner: dict[str, Any], start_s: float, duration_s: float,
+                 window_dynamic_pressure_Pa: float, final_state: np.ndarray,
+                 earth: Earth = DEFAULT_EARTH) -> dict[str, Any]:
+    """
+    Summarize the inverse-simulated pass: the ``inverse`` part of an optimal run's summary.
+
+    ``inner`` is the pass's own summary (:func:`aeroassist_ros.core.summary.summarize`), the
+    window starts at ``start_s`` [s] on the plan's time axis and lasts ``duration_s`` [s];
+    ``final_state`` is the 6-DOF state at its end (its orbit is the exit orbit). Shared by the
+    core-only run and the node graph, so both summaries have the same keys.
+    """
+    return {
+        'window_s': [start_s, start_s + duration_s],
+        'window_dynamic_pressure_Pa': window_dynamic_pressure_Pa,
+        'propellant_kg': inner['propellant_kg'],
+        'control_extremes': inner['control_extremes'],
+        'chattering_index': inner['chattering_index'],
+        'saturated_steps': inner['saturated_steps'],
+        'cost_integral': inner.get('cost_integral', 0.0),
+        'max_heat_rate_W_cm2': inner['max_heat_rate_W_cm2'],
+        'max_wall_temperature_K': inner['max_wall_temperature_K'],
+        'exit_orbit': final_orbit(final_state, earth),
+    }
+
+
 def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None] | None = None,
                          plan: Any = None) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """
@@ -200,17 +226,8 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
         'engine_time_s': run.engine_time_s,
         'engine_steps_per_s': len(run.t) / run.engine_time_s if run.engine_time_s else 0.0,
         'paper': config.paper.as_summary(),
-        'inverse': {
-            'window_s': [start, start + inverse_config.duration_s],
-            'window_dynamic_pressure_Pa': config.inverse.window_dynamic_pressure_Pa,
-            'propellant_kg': inner['propellant_kg'],
-            'control_extremes': inner['control_extremes'],
-            'chattering_index': inner['chattering_index'],
-            'saturated_steps': inner['saturated_steps'],
-            'cost_integral': inner.get('cost_integral', 0.0),
-            'max_heat_rate_W_cm2': inner['max_heat_rate_W_cm2'],
-            'max_wall_temperature_K': inner['max_wall_temperature_K'],
-            'exit_orbit': final_orbit(histories['final_state'], model.earth),
-        },
+        'inverse': pass_summary(inner, start, inverse_config.duration_s,
+                                config.inverse.window_dynamic_pressure_Pa,
+                                histories['final_state'], model.earth),
     })
     return histories, summary
