@@ -40,19 +40,42 @@ _TEST_DOMAINS = list(range(141, 233)) + list(range(1, 100))
 _session: dict[str, Any] = {}
 
 
+def _lock_domain(domain: int) -> IO[str] | None:
+    """Take the lock file of a ROS domain id (None if another test session holds it)."""
+    lock = open(Path(tempfile.gettempdir()) / f'aeroassist_ros-domain-{domain}.lock', 'w')
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        lock.close()
+        return None
+    return lock
+
+
 def _reserve_domain_id() -> int:
     start = os.getpid() % len(_TEST_DOMAINS)
     for offset in range(len(_TEST_DOMAINS)):
         domain = _TEST_DOMAINS[(start + offset) % len(_TEST_DOMAINS)]
-        lock = open(Path(tempfile.gettempdir()) / f'aeroassist_ros-domain-{domain}.lock', 'w')
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            lock.close()
-            continue
-        _session['domain_lock'] = lock  # held for the whole session
-        return domain
+        lock = _lock_domain(domain)
+        if lock is not None:
+            _session['domain_lock'] = lock  # held for the whole session
+            return domain
     return _TEST_DOMAINS[start]
+
+
+@pytest.fixture
+def private_domain():
+    """Reserve another ROS domain id for one test (a killed node stays listed for seconds)."""
+    taken = int(os.environ['ROS_DOMAIN_ID'])
+    for domain in [*range(232, 140, -1), *range(99, 0, -1)]:  # from the top of each range
+        if domain == taken:
+            continue
+        lock = _lock_domain(domain)
+        if lock is None:
+            continue
+        yield {'ROS_DOMAIN_ID': str(domain)}
+        lock.close()
+        return
+    pytest.skip('no free ROS domain id')
 
 
 def pytest_configure(config: pytest.Config) -> None:

@@ -12,14 +12,12 @@ node, SIGINT to the launcher and bad parameters all end with a clear message and
 bag. Short runs (20 s of sim time) keep the suite fast.
 """
 
-import fcntl
 import json
 import os
 from pathlib import Path
 import signal
 import subprocess
 import sys
-import tempfile
 import time
 import types
 
@@ -298,25 +296,6 @@ def test_override_keys_go_to_the_scenario_the_nodes_or_the_run():
 
 
 # -- failures: a private ROS domain each (a killed node stays listed for seconds) ------------
-
-@pytest.fixture
-def private_domain():
-    """Reserve another ROS domain id for one test (same lock files as conftest)."""
-    taken = int(os.environ['ROS_DOMAIN_ID'])
-    for domain in list(range(232, 140, -1)) + list(range(99, 0, -1)):
-        if domain == taken:
-            continue
-        lock = open(Path(tempfile.gettempdir()) / f'aeroassist_ros-domain-{domain}.lock', 'w')
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            lock.close()
-            continue
-        yield {'ROS_DOMAIN_ID': str(domain)}
-        lock.close()
-        return
-    pytest.skip('no free ROS domain id')
-
 
 class _Launcher:
     """``aeroassist run`` in the background, its output in a file."""
