@@ -396,29 +396,29 @@ class RadauCollocation(Transcription):
         n_nodes = n_col + 1
         state_tau = np.concatenate([self.edges[k] + h[k] * nodes[:-1] for k in range(n_int)]
                                    + [[1.0]])
-        control_tau = state_tau[1:]
-        b = _Builder(problem, n_nodes, n_col, self.symbolic)
+        control_tau = self._control_tau(state_tau)
+        b = _Builder(problem, n_nodes, len(control_tau), self.symbolic)
         p = problem
+        U_col = self._collocated_controls(b, nodes)
 
         # Global differentiation matrix: slopes (per unit tau) at all collocation points.
         A = np.zeros((n_nodes, n_col))
         for k in range(n_int):
             A[k * d:k * d + d + 1, k * d:k * d + d] = diff.T / h[k]
         X_col = b.X[:, 1:]
-        F = p.dynamics.map(n_col)(X_col, b.U, b.P, b.c)
+        F = p.dynamics.map(n_col)(X_col, U_col, b.P, b.c)
         inv_scale = ca.DM(np.tile((1.0 / b.xs)[:, None], (1, n_col)))
         defects = b.Z @ _sparse(A) - b.tf * F * inv_scale
         # Defects are in scaled state units per unit tau; group them per state for reports.
         b.add('dynamics', defects, 0.0, 0.0, np.tile(b.xs, n_col))
-        b.add_path(X_col, b.U)
+        b.add_path(X_col, U_col)
         b.add_boundary()
         integral = b.kind(0)
         if p.has_lagrange:
             quad = np.concatenate([h[k] * weights for k in range(n_int)])
-            L = p.lagrange.map(n_col)(X_col, b.U, b.P, b.c)
+            L = p.lagrange.map(n_col)(X_col, U_col, b.P, b.c)
             integral = b.tf * ca.mtimes(L, ca.DM(quad))
-        edges = self.edges
-        states_at = _collocated_states(edges, h, nodes, d)
+        states_at = _collocated_states(self.edges, h, nodes, d)
 
         def controls_at(tau: np.ndarray, controls: np.ndarray,
                         parameters: np.ndarray) -> np.ndarray:
@@ -427,6 +427,14 @@ class RadauCollocation(Transcription):
 
         return b.finish(repr(self), state_tau, control_tau, b.objective(integral), states_at,
                         controls_at)
+
+    def _control_tau(self, state_tau: np.ndarray) -> np.ndarray:
+        """Place the control variables at the collocation points, one each."""
+        return state_tau[1:]
+
+    def _collocated_controls(self, b: _Builder, nodes: np.ndarray) -> Any:
+        """Give the controls at the collocation points (here: the control variables)."""
+        return b.U
 
 
 def _collocated_states(edges: np.ndarray, h: np.ndarray, nodes: np.ndarray,
