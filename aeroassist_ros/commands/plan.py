@@ -177,6 +177,12 @@ def format_summary(summary: dict[str, Any]) -> str:
     lines.append(f"  IPOPT {ipopt['status']}, {ipopt['iterations']} iterations in all solves, "
                  f"planning {summary['planning_time_s']:.2f} s, total "
                  f"{summary['wall_time_s']:.2f} s")
+    mesh = summary.get('mesh') or {}
+    for miss in mesh.get('refinements', []):
+        lines.append(f"  mesh {miss['intervals']} intervals: the re-integration missed "
+                     f"(a - r_target = {miss['radius_error_m']:.0f} m, e = "
+                     f"{miss['eccentricity']:.2e}, limits respected: "
+                     f"{miss['limits_respected']}); refined to {2 * miss['intervals']}")
     check = summary['reintegration']
     if check is not None:
         lines.append(f"  re-integration: a - r_target = {check['radius_error_m']:.0f} m, e = "

@@ -102,8 +102,9 @@ class Aerodynamics(Config):
         8.62, unit='m', minimum=1e-6,
         description='Reference length l of all three moment coefficients (M = q S l C_m)')
     knudsen_reference_length_m: float = param(
-        0.06289, unit='m', minimum=1e-9,
-        description='Length l_ref of Kn = lambda / l_ref (calibrated: Kn(80 km) = 0.07)')
+        8.62, unit='m', minimum=1e-9,
+        description='Length l_ref of Kn = lambda / l_ref (the paper: the overall length L; '
+                    'the rarefied variant calibrates 0.0629 m so that Kn(80 km) = 0.07)')
     ratio_of_specific_heats: float = param(
         1.4, unit='1', minimum=1.01, maximum=5.0 / 3.0,
         description='Ratio of specific heats of the free stream (speed ratio, C_p,max)')
@@ -134,8 +135,9 @@ class Aerodynamics(Config):
                     'and C_mz (see README, "Table 1 rolling moment"); 1 keeps the header')
     table_mach: float = param(21.0, unit='1', minimum=1.0,
                               description='Mach number of the table (reference condition)')
-    table_knudsen: float = param(0.07, unit='1', minimum=0.0,
-                                 description='Knudsen number of the table (reference condition)')
+    table_knudsen: float = param(
+        0.00051071, unit='1', minimum=0.0,
+        description='Knudsen number of the table (reference condition: Kn(80 km) with l_ref)')
     table_freestream_temperature_K: float = param(
         198.64, unit='K', minimum=1.0,
         description='Free-stream temperature of the reference condition (US76, 80 km)')

@@ -24,9 +24,9 @@ aerodynamics:
   overall_length_m: 8.62      # Fig. 1
   span_m: 4.23                # Fig. 1
   moment_reference_length_m: 8.62
-  # lambda(80 km, US76) / 0.07: Kn = 0.07 at 80 km as the paper states (DESIGN.md 4.4);
-  # 8.62 gives Kn = lambda / L instead.
-  knudsen_reference_length_m: 0.06289
+  # The paper's definition Kn = lambda / l with l the overall length (DESIGN.md 4.4); the
+  # calibration l = 6.3 cm (Kn(80 km) = 0.07) is reference_spacecraft_rarefied.yaml.
+  knudsen_reference_length_m: 8.62
   ratio_of_specific_heats: 1.4
   wall_temperature_K: 1000.0
   normal_momentum_accommodation: 1.0      # fully diffuse re-emission
@@ -39,7 +39,10 @@ aerodynamics:
   # (lateral centre of pressure twice the span out): read as x 10^3 instead (README).
   table_rolling_moment_factor: 0.01
   table_mach: 21.0
-  table_knudsen: 0.07
+  # Table 1's condition placed at 80 km ("Kn = 0.07 corresponds to an altitude of about 80 km"):
+  # Kn(80 km) = lambda(80 km, US76) / L = 0.0044023 m / 8.62 m, so the Kn/M correction of the
+  # table vanishes at 80 km and stays small through the pass.
+  table_knudsen: 0.00051071
   table_freestream_temperature_K: 198.64  # US76 at 80 km
   extension_blend_deg: 5.0
 

@@ -69,7 +69,7 @@ from .solve import IpoptSettings, OcpSolver, PlannerError
 from .transcription import TranscriptionSettings
 from ..constants import DEG
 from ..eom.common import BufferedFunction, flight_condition
-from ..eom.point_mass import point_mass_rhs, PointMassModel
+from ..eom.point_mass import POINT_MASS_STATES, point_mass_rhs, PointMassModel
 from ..frames import DEFAULT_EARTH, Earth
 from ..interfaces import AerodynamicModel, AtmosphereModel
 from ..ops import ops_for
@@ -77,15 +77,21 @@ from ..params import Config, ConfigError, param
 from ..propagation import altitude_crossing, custom_event, propagate, PropagatorConfig
 from ..vehicle import Vehicle
 
-__all__ = ['CONSTANT_NAMES', 'CONTROL_NAMES', 'GUESS_VARIANTS', 'GuessSettings',
-           'PARAMETER_NAMES', 'PlaneChangeConfig', 'PlaneChangePlanner', 'PlaneChangeProblem',
-           'PlaneChangeUnreachable', 'STATE_NAMES', 'WarmStartSolver', 'heat_limited_altitude',
+__all__ = ['CONSTANT_NAMES', 'CONTROL_NAMES', 'FLIGHT_CONTROL_NAMES', 'FLIGHT_STATES',
+           'GUESS_VARIANTS', 'GuessSettings', 'PARAMETER_NAMES', 'PlaneChangeConfig',
+           'PlaneChangePlanner', 'PlaneChangeProblem', 'PlaneChangeUnreachable', 'STATE_NAMES', 'WarmStartSolver', 'heat_limited_altitude',
            'load_plane_change_config', 'max_lift_to_drag', 'plane_change_guess',
            'plane_change_problem']
 
 STATE_NAMES = ('speed_m_s', 'flight_path_angle_rad', 'heading_rad', 'latitude_rad',
-               'longitude_rad', 'radius_m', 'mass_kg')
-CONTROL_NAMES = ('angle_of_attack_rad', 'bank_angle_rad', 'thrust_N')
+               'longitude_rad', 'radius_m', 'mass_kg', 'angle_of_attack_rad', 'bank_angle_rad',
+               'angle_of_attack_rate_rad_s', 'bank_angle_rate_rad_s')
+CONTROL_NAMES = ('angle_of_attack_acceleration_rad_s2', 'bank_angle_acceleration_rad_s2',
+                 'thrust_N')
+#: The point-mass equations' own state and control (C8): the first seven states, and
+#: (alpha, sigma, T) = (state 7, state 8, control 2).
+FLIGHT_STATES = len(POINT_MASS_STATES)
+FLIGHT_CONTROL_NAMES = ('angle_of_attack_rad', 'bank_angle_rad', 'thrust_N')
 PARAMETER_NAMES = ('deorbit_up_m_s', 'deorbit_east_m_s', 'deorbit_north_m_s',
                    'circularization_heading_rad')
 CONSTANT_NAMES = ('delta_i_rad', 'heat_rate_limit_W_m2', 'wall_temperature_limit_K',
@@ -174,6 +180,25 @@ class PlaneChangeConfig(Config):
                                 description='Lowest bank angle (positive right wing down)')
     bank_max_deg: float = param(180.0, unit='deg', minimum=-360.0, maximum=360.0,
                                 description='Highest bank angle')
+    alpha_rate_max_deg_s: float = param(
+        1.0, unit='deg/s', minimum=1e-3, maximum=100.0,
+        description='Largest |d alpha / dt| of the plan (alpha and its rate are states, its '
+                    'acceleration a control linear between mesh edges)')
+    bank_rate_max_deg_s: float = param(
+        3.0, unit='deg/s', minimum=1e-3, maximum=100.0,
+        description='Largest |d sigma / dt| of the plan (sigma and its rate are states)')
+    alpha_acceleration_max_deg_s2: float = param(
+        0.05, unit='deg/s^2', minimum=1e-5, maximum=100.0,
+        description='Largest |d2 alpha / dt2| of the plan (continuous: the pitching moment the '
+                    'inverse simulation asks of the elevator has no step at the mesh edges)')
+    bank_acceleration_max_deg_s2: float = param(
+        0.2, unit='deg/s^2', minimum=1e-5, maximum=100.0,
+        description='Largest |d2 sigma / dt2| of the plan (continuous, as for alpha)')
+    trim: bool = param(
+        True, unit='1',
+        description='Plan with the trimmed vehicle: lift and drag at the elevator that zeroes '
+                    'the pitching moment at each (alpha, M, Kn) (DESIGN.md 4.13); false: the '
+                    'clean body, no deflection')
     thrust_max_N: float = param(0.0, unit='N', minimum=0.0,
                                 description='Highest thrust (0: propulsion.thrust_max_N)')
     impulse_max_m_s: float = param(3_000.0, unit='m/s', minimum=1.0,
@@ -197,6 +222,12 @@ class PlaneChangeConfig(Config):
     coast_tolerance_m_s: float = param(
         1e-4, unit='m/s', minimum=0.0,
         description='Stop the coast refinement when the entry-speed correction changes less')
+    mesh_refinements: int = param(
+        2, unit='1', minimum=0, maximum=5,
+        description='When the re-integrated plan misses the target orbit or a heating limit, '
+                    're-solve on a mesh with twice the intervals, warm-started, at most this '
+                    'many times (the open-loop pass amplifies a collocation error of 1e-4 m/s '
+                    'at its start to a kilometre at its end)')
     transcription: TranscriptionSettings = dataclasses.field(
         default_factory=lambda: TranscriptionSettings(intervals=15, degree=6, control='linear'))
     coarse_start: bool = param(
@@ -271,6 +302,10 @@ class PlaneChangeProblem:
         Default constants (Delta i_f, limits, regularisation) of this configuration.
     model
         The point-mass model (vehicle, atmosphere, Earth) used for the pass and the checks.
+    aerodynamics
+        The aerodynamic model the plan flies: the trimmed vehicle
+        (:class:`~aeroassist_ros.core.aero.trim.TrimmedAerodynamics`) unless ``config.trim``
+        is false.
 
     """
 
@@ -281,6 +316,7 @@ class PlaneChangeProblem:
     heating: Any
     earth: Earth
     model: PointMassModel
+    aerodynamics: AerodynamicModel
     constants: dict[str, float]
     thrust_max_N: float
     initial_mass_kg: float
@@ -290,6 +326,13 @@ class PlaneChangeProblem:
     interface_radius_m: float
     #: Numeric functions of (x, u): heat rate [W/m^2], wall temperature [K], L/D, Mach, Kn...
     diagnostics: ca.Function
+
+    @staticmethod
+    def flight_controls(states: np.ndarray, controls: np.ndarray) -> np.ndarray:
+        """(alpha, sigma, T) rows of the point-mass equations from the program's samples."""
+        states, controls = np.atleast_2d(states), np.atleast_2d(controls)
+        return np.column_stack([states[:, FLIGHT_STATES], states[:, FLIGHT_STATES + 1],
+                                controls[:, 2]])
 
     def heating_radiative_limit(self, wall_temperature_limit_K: float) -> float:
         """Heat rate [W/m^2] whose wall temperature is ``wall_temperature_limit_K`` (bisection)."""
@@ -373,11 +416,12 @@ class PlaneChangeProblem:
         kepler, _ = self.entry(impulse)
         entry = down.final_state[:4] - kepler[:4]
         entry[2] = math.remainder(entry[2], 2.0 * math.pi)
-        up = self.coast_up(solution.states[-1], 0.0, alpha, 0.0)
+        exit_state = solution.states[-1, :FLIGHT_STATES]
+        up = self.coast_up(exit_state, 0.0, alpha, 0.0)
         if up.terminated_by != 'apoapsis':
             raise PlannerError('coast correction: no apoapsis after the pass', 'coast', 0)
         r_a = float(up.final_state[5])
-        kepler_r_a = float(self.circularization(solution.states[-1], 0.0)['apoapsis_radius_m'])
+        kepler_r_a = float(self.circularization(exit_state, 0.0)['apoapsis_radius_m'])
         return dict(zip(CORRECTION_NAMES, [*map(float, entry), r_a - kepler_r_a]))
 
     def circularization(self, exit_state: np.ndarray, heading_rad: float
@@ -445,13 +489,22 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
     """
     Declare the aeroassisted plane change (module docstring) for a vehicle and an atmosphere.
 
+    The states are the point-mass states (V, gamma, psi_v, N, E, R, m), the attitude
+    (alpha, sigma) and its rates; the controls are the attitude accelerations and the thrust
+    (d2 alpha/dt2, d2 sigma/dt2, T), linear between mesh edges, so the planned alpha(t) and
+    sigma(t) have continuous rates and accelerations. The inverse simulation differentiates
+    them twice (the body rates, then the moments): a piecewise-linear attitude asks for a step
+    of the surfaces at every mesh edge (a spike of the deflections), a continuous rate with a
+    piecewise-constant acceleration still for a step of the moments.
+
     Parameters
     ----------
     config
         Orbits, interface, limits, bounds and regularisation.
     vehicle
         Mass properties (initial and dry mass), propulsion (Isp, T_max) and the aerodynamic
-        model (C_L, C_D at zero sideslip through :func:`~..eom.common.lift_drag_coefficients`).
+        model (C_L, C_D at zero sideslip through :func:`~..eom.common.lift_drag_coefficients`),
+        trimmed with its elevator when ``config.trim`` (the surface's deflection limits).
     atmosphere
         Any :class:`~aeroassist_ros.core.interfaces.AtmosphereModel` that works on CasADi SX.
     earth
@@ -464,8 +517,12 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
         regularisation, when its weight is non-zero, is still added).
 
     """
+    heat = heating if heating is not None else vehicle.aerodynamics
     aero: AerodynamicModel = vehicle.aerodynamics
-    heat = heating if heating is not None else aero
+    if config.trim:
+        from ..aero.trim import TrimmedAerodynamics
+        aero = TrimmedAerodynamics(vehicle.aerodynamics,
+                                   vehicle.control_surfaces.elevator.deflection_limits_rad)
     c = config
     prop = vehicle.propulsion
     exhaust = prop.exhaust_velocity_m_s
@@ -493,12 +550,25 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
         Variable('radius_m', 'm', r_e + c.minimum_altitude_m, r_ei, 10_000.0,
                  r_e + 90_000.0, 'Geocentric radius R'),
         Variable('mass_kg', 'kg', m_dry, m_i, 1000.0, m_i, 'Mass m'),
-    ]
-    controls = [
         Variable('angle_of_attack_rad', 'rad', c.alpha_min_deg * DEG, c.alpha_max_deg * DEG,
                  0.3, 0.3, 'Angle of attack alpha'),
         Variable('bank_angle_rad', 'rad', c.bank_min_deg * DEG, c.bank_max_deg * DEG, 1.0, 0.0,
                  'Bank angle sigma, positive right wing down'),
+    ]
+    alpha_rate, bank_rate = c.alpha_rate_max_deg_s * DEG, c.bank_rate_max_deg_s * DEG
+    alpha_acc = c.alpha_acceleration_max_deg_s2 * DEG
+    bank_acc = c.bank_acceleration_max_deg_s2 * DEG
+    states += [
+        Variable('angle_of_attack_rate_rad_s', 'rad/s', -alpha_rate, alpha_rate, alpha_rate,
+                 0.0, 'Rate of the angle of attack d alpha / dt'),
+        Variable('bank_angle_rate_rad_s', 'rad/s', -bank_rate, bank_rate, bank_rate, 0.0,
+                 'Rate of the bank angle d sigma / dt'),
+    ]
+    controls = [
+        Variable('angle_of_attack_acceleration_rad_s2', 'rad/s^2', -alpha_acc, alpha_acc,
+                 alpha_acc, 0.0, 'd2 alpha / dt2'),
+        Variable('bank_angle_acceleration_rad_s2', 'rad/s^2', -bank_acc, bank_acc, bank_acc,
+                 0.0, 'd2 sigma / dt2'),
         Variable('thrust_N', 'N', 0.0, t_max, t_max, 0.0, 'Thrust T along body x'),
     ]
     dv = c.impulse_max_m_s
@@ -521,7 +591,10 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
                                    cond.temperature_K)
 
     def dynamics(x: Any, u: Any, p: Any, k: Any) -> Any:
-        return point_mass_rhs(x, u, prop, aero, atmosphere, earth)
+        flight = ca.vertcat(x[FLIGHT_STATES], x[FLIGHT_STATES + 1], u[2])
+        return ca.vertcat(point_mass_rhs(x[:FLIGHT_STATES], flight, prop, aero, atmosphere,
+                                         earth), x[FLIGHT_STATES + 2], x[FLIGHT_STATES + 3],
+                          u[0], u[1])
 
     def entry_residual(x0: Any, p: Any) -> Any:
         r, v = _deorbit(p[0:3], r_orbit, earth.mu_m3_s2)
@@ -596,7 +669,7 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
                      'temperature_K', 'dynamic_pressure_Pa'])
     return PlaneChangeProblem(
         ocp=ocp, config=config, vehicle=vehicle, atmosphere=atmosphere, heating=heat,
-        earth=earth, model=model, constants=constants, thrust_max_N=t_max, initial_mass_kg=m_i,
+        earth=earth, model=model, aerodynamics=aero, constants=constants, thrust_max_N=t_max, initial_mass_kg=m_i,
         exhaust_velocity_m_s=exhaust, orbit_radius_m=r_orbit, target_radius_m=r_target,
         interface_radius_m=r_ei, diagnostics=diagnostics)
 
@@ -604,9 +677,9 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
 # -- starting guess ------------------------------------------------------------------------------
 
 def _aero_forces(problem: PlaneChangeProblem, x: Any, alpha: Any) -> tuple[Any, Any]:
-    """Lift and drag [N] at state ``x`` and angle of attack ``alpha`` (numeric or symbolic)."""
+    """Lift and drag [N] at state ``x`` and angle of attack ``alpha``, the planned vehicle."""
     from ..eom.common import aerodynamic_coefficients, lift_drag_coefficients
-    aero = problem.vehicle.aerodynamics
+    aero = problem.aerodynamics
     cond = flight_condition(problem.atmosphere, aero, x[5] - problem.earth.radius_m, x[0])
     c_l, c_d = lift_drag_coefficients(aerodynamic_coefficients(aero, cond, alpha, 0.0), alpha)
     qs = cond.dynamic_pressure_Pa * aero.reference_area_m2
@@ -616,13 +689,14 @@ def _aero_forces(problem: PlaneChangeProblem, x: Any, alpha: Any) -> tuple[Any, 
 def max_lift_to_drag(problem: PlaneChangeProblem, x: np.ndarray,
                      alpha_grid_deg: np.ndarray | None = None) -> tuple[float, float]:
     """
-    (L/D)max and its angle of attack [rad] at state ``x`` (zero sideslip, clean vehicle).
+    (L/D)max and its angle of attack [rad] at state ``x`` (zero sideslip, the planned vehicle).
 
     Uses the aerodynamic model's own ``max_lift_to_drag(M, Kn, T)`` when it has one, else a
     0.25-deg scan of the admissible angles of attack refined by a parabola through the best
-    three points (any :class:`~aeroassist_ros.core.interfaces.AerodynamicModel`).
+    three points (any :class:`~aeroassist_ros.core.interfaces.AerodynamicModel`, the trimmed
+    vehicle among them).
     """
-    aero = problem.vehicle.aerodynamics
+    aero = problem.aerodynamics
     if hasattr(aero, 'max_lift_to_drag'):
         d = problem.diagnostics(x, np.zeros(3))
         mach, kn, temp = (float(d[i]) for i in (2, 3, 4))
@@ -682,6 +756,9 @@ def plane_change_guess(problem: PlaneChangeProblem, constants: dict[str, float],
                        settings: GuessSettings | None = None) -> InitialGuess:
     """
     Build the documented starting guess: Hohmann-like deorbit, propagated bank-modulated glide.
+
+    (The guessed alpha and sigma become the attitude states, their sampled rates and
+    accelerations, clipped to their bounds, the rate states and the acceleration controls.)
 
     1. Deorbit: a retrograde along-track impulse that puts the vacuum perigee at
        ``settings.perigee_altitude_m`` (Hohmann half-ellipse); its interface state by the
@@ -764,8 +841,19 @@ def plane_change_guess(problem: PlaneChangeProblem, constants: dict[str, float],
     keep = np.concatenate([[True], np.diff(time) > 1e-9])
     time, states, controls = time[keep], states[keep], controls[keep]
     sample_t = np.linspace(time[0], time[-1], s.samples)
-    states_s = np.column_stack([np.interp(sample_t, time, states[:, k]) for k in range(7)])
-    controls_s = np.column_stack([np.interp(sample_t, time, controls[:, k]) for k in range(3)])
+    flight_s = np.column_stack([np.interp(sample_t, time, states[:, k]) for k in range(7)])
+    attitude_s = np.column_stack([np.interp(sample_t, time, controls[:, k]) for k in range(2)])
+    c = problem.config
+    attitude_s[:, 0] = np.clip(attitude_s[:, 0], c.alpha_min_deg * DEG, c.alpha_max_deg * DEG)
+    attitude_s[:, 1] = np.clip(attitude_s[:, 1], c.bank_min_deg * DEG, c.bank_max_deg * DEG)
+    rate_bounds = (c.alpha_rate_max_deg_s * DEG, c.bank_rate_max_deg_s * DEG)
+    acc_bounds = (c.alpha_acceleration_max_deg_s2 * DEG, c.bank_acceleration_max_deg_s2 * DEG)
+    rates_s = np.column_stack([np.clip(np.gradient(attitude_s[:, k], sample_t), -rate_bounds[k],
+                                       rate_bounds[k]) for k in range(2)])
+    accelerations_s = np.column_stack([np.clip(np.gradient(rates_s[:, k], sample_t),
+                                               -acc_bounds[k], acc_bounds[k]) for k in range(2)])
+    states_s = np.column_stack([flight_s, attitude_s, rates_s])
+    controls_s = np.column_stack([accelerations_s, np.interp(sample_t, time, controls[:, 2])])
     circ = problem.circularization(states[-1], 0.0)
     up, east, north = circ['impulse_axes']
     v_a = circ['apoapsis_velocity_m_s']
@@ -1043,15 +1131,43 @@ class PlaneChangePlanner:
                 unregularized = None
         timings['refine_s'] = _time.perf_counter() - start_time - sum(timings.values())
         planned = _time.perf_counter() - start_time
-        result = assemble_result(self.problem, best, constants, attempts=attempts,
-                                 best_start=best_label, unregularized=unregularized,
-                                 wall_time_s=0.0, solve_time_s=ipopt_time)
-        timings['assemble_s'] = _time.perf_counter() - start_time - sum(timings.values())
-        if unregularized is None and constants['thrust_regularization'] == 0.0:
-            result.propellant_fraction_unregularized = result.propellant_fraction
-        if validate:
-            result.reintegration = reintegrate(result)
+        settings = transcription or self.config.transcription
+        refinements: list[dict[str, Any]] = []
+        while True:
+            result = assemble_result(self.problem, best, constants, attempts=attempts,
+                                     best_start=best_label, unregularized=unregularized,
+                                     wall_time_s=0.0, solve_time_s=ipopt_time)
+            timings['assemble_s'] = _time.perf_counter() - start_time - sum(timings.values())
+            if unregularized is None and constants['thrust_regularization'] == 0.0:
+                result.propellant_fraction_unregularized = result.propellant_fraction
+            if not validate:
+                break
+            result.reintegration = check = reintegrate(result)
             timings['validate_s'] = _time.perf_counter() - start_time - sum(timings.values())
+            if check.lands_in_target and check.limits_respected:
+                break
+            if len(refinements) >= self.config.mesh_refinements:
+                break
+            # The mesh is too coarse for the open-loop pass: twice the intervals, warm-started.
+            refinements.append({'intervals': settings.intervals,
+                                'radius_error_m': check.radius_error_m,
+                                'eccentricity': check.eccentricity,
+                                'inclination_error_deg': check.inclination_error_deg,
+                                'limits_respected': check.limits_respected})
+            settings = settings.with_overrides({'intervals': 2 * settings.intervals})
+            solver = self.solver(settings)
+            try:
+                best = solver.solve(best, constants)
+            except PlannerError:
+                break
+            ipopt_time += best.solve_time_s
+            iterations[f'mesh {settings.intervals}'] = best.iterations
+            best, constants, ipopt_time = self._refine_coasts(solver, best, constants,
+                                                              ipopt_time)
+            timings['mesh_refinement_s'] = (_time.perf_counter() - start_time
+                                            - sum(timings.values()))
+        result.mesh_refinements = refinements
+        result.intervals = settings.intervals
         result.wall_time_s = _time.perf_counter() - start_time
         result.planning_time_s = planned
         result.timings = timings

@@ -39,12 +39,16 @@ import numpy as np
 from .kepler import relative_state, state_to_inertial
 from .propulsive import propulsive_plane_change, PropulsiveComparison
 from .solution import OcpSolution
+from ..eom.point_mass import POINT_MASS_STATES
 from ..eom.point_mass import PointMassModel
 from ..frames import orbital_elements
 from ..propagation import propagate, PropagatorConfig
 
 if TYPE_CHECKING:
     from .plane_change import PlaneChangeProblem
+
+#: Point-mass states (C8) at the head of the program's state vector (the attitude follows).
+_FLIGHT = len(POINT_MASS_STATES)
 
 __all__ = ['Impulse', 'PlaneChangeResult', 'PROFILE_UNITS', 'ReintegrationCheck', 'ThrustArc',
            'assemble_result', 'reintegrate']
@@ -185,6 +189,10 @@ class PlaneChangeResult:
     timings: dict[str, float] = dataclasses.field(default_factory=dict)
     #: IPOPT iterations per solve of the planning call (starts, final mesh, refinements).
     iterations: dict[str, int] = dataclasses.field(default_factory=dict)
+    #: Mesh intervals of the final solve, and the meshes that were refined because their
+    #: re-integration missed the target orbit or a heating limit (intervals, misses).
+    intervals: int = 0
+    mesh_refinements: list[dict[str, Any]] = dataclasses.field(default_factory=list)
 
     @property
     def final_mass_kg(self) -> float:
@@ -231,6 +239,8 @@ class PlaneChangeResult:
             'solve_time_s': self.solve_time_s, 'build_time_s': self.build_time_s,
             'planning_time_s': self.planning_time_s, 'wall_time_s': self.wall_time_s,
             'stage_times_s': dict(self.timings),
+            'mesh': {'intervals': self.intervals, 'refinements': list(self.mesh_refinements)},
+            'trimmed': bool(self.problem.config.trim),
             'reintegration': check.as_dict() if check is not None else None,
             'propulsive_comparison': self.propulsive.as_dict(),
             'propellant_saving_vs_propulsive': (self.propulsive.best.propellant_fraction
@@ -391,12 +401,13 @@ def assemble_result(problem: PlaneChangeProblem, solution: OcpSolution,
 
     tf = solution.final_time_s
     tau = _merge_times(np.linspace(0.0, tf, pass_samples), solution.control_time_s)
-    x_pass = solution.states_at(tau)
-    u_pass = solution.controls_at(tau)
+    samples = solution.states_at(tau)
+    u_pass = problem.flight_controls(samples, solution.controls_at(tau))
+    x_pass = samples[:, :_FLIGHT].copy()
     x_pass[:, 4] += lon_shift
     t_pass = coast_1 + tau
 
-    x_exit = solution.states[-1]
+    x_exit = solution.states[-1, :_FLIGHT]
     circ = problem.circularization(x_exit, float(p[3]))
     t_exit = coast_1 + tf
     x_exit_shifted = x_exit.copy()
@@ -493,8 +504,11 @@ def reintegrate(result: PlaneChangeResult, check_step_s: float = 1.0,
     t_entry = float(down.t[-1])
     tf = solution.final_time_s
     samples = t_entry + np.union1d(np.arange(0.0, tf, check_step_s), [tf])
-    flown = propagate(model, down.final_state, (t_entry, t_entry + tf),
-                      lambda t, x: solution.controls_at(t - t_entry)[0], config=cfg,
+
+    def planned(t: float, x: np.ndarray) -> np.ndarray:
+        tau = np.array([t - t_entry])
+        return problem.flight_controls(solution.states_at(tau), solution.controls_at(tau))[0]
+    flown = propagate(model, down.final_state, (t_entry, t_entry + tf), planned, config=cfg,
                       t_eval=samples)
     diag = _diagnostics(problem, flown.states, flown.controls)
 
