@@ -25,7 +25,7 @@ from .core.params import ConfigError
 #: Scenario of ``aeroassist run`` without a name (the main job of the README).
 DEFAULT_SCENARIO = 'optimal_10deg'
 #: Optional sub-commands: module under aeroassist_ros.commands with add_parser() and run().
-_PLUGINS = ('plan', 'analyze', 'compare', 'play')
+_PLUGINS = ('plan', 'sensitivity', 'analyze', 'compare', 'play')
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -48,6 +48,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument('--set', dest='overrides', action='append', default=[],
                      metavar='KEY=VALUE', help='override a scenario value (dotted key); '
                      'vehicle_overrides.<key> for the vehicle file; repeatable')
+    run.add_argument('--vehicle', default=None,
+                     help='vehicle name in config/vehicles or a YAML path (default: the '
+                     "scenario's vehicle key; the same as --set vehicle=NAME)")
     run.add_argument('--quiet', action='store_true', help='no progress output')
     run.add_argument('--no-report', action='store_true',
                      help='do not write report.md and its figures beside the summary')
@@ -101,6 +104,8 @@ def print_summary(summary: dict[str, Any], out: Path) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     out = Path(args.out)
+    if args.vehicle:
+        args.overrides = [f'vehicle={args.vehicle}', *args.overrides]
     if args.core_only:
         from .core.runner import run_scenario
         summary = run_scenario(args.scenario, out, args.overrides, _progress(args.quiet))

@@ -6,19 +6,21 @@ Benchmark and results of the aeroassisted plane-change planner (default settings
 Sections (median of several runs where timed):
 
 1. cold start: a fresh Python process imports the package, loads the vehicle and the
-   atmosphere, declares and builds the problem and plans Delta i_f (5 and 10 deg): wall time to
-   the solved plan and to the checked result, IPOPT iterations of all solves;
+   atmosphere, declares and builds the problem and plans Delta i_f (1, 5, 10, 20, 30 deg) for
+   each vehicle: wall time to the solved plan and to the checked result (with the mesh
+   refinements a missed re-integration triggers), IPOPT iterations of all solves;
 2. warm process: the same plans with the planner object already built;
-3. growth with the number of collocation points of the final mesh (10 deg, every mesh started
-   from the same coarse solution): solve time, iterations, time per iteration, propellant and
-   the re-integration error;
-4. multi-start spread: every documented guess variant on the coarse mesh;
+3. mesh-refinement study (5 and 10 deg, each vehicle; every mesh started from the same coarse
+   solution): solve time, iterations, time per iteration, propellant and its change from the
+   previous mesh, the re-integration error;
+4. multi-start spread: every documented guess variant on the coarse mesh, each vehicle;
 5. the 5 and 10 deg results beside the paper, and the sweep Delta i_f = 1...30 deg against
    the all-propulsive reference, with the crossover angle;
 6. independent cold starts over 1...30 deg (robustness of the documented guess);
 7. the thrust regularisation option: propellant with and without it.
 
-Run: ``.venv/bin/python bench/bench_plane_change.py [--repeats N] [--sections 1,2,3,4,5]``.
+Run: ``.venv/bin/python bench/bench_plane_change.py [--repeats N] [--sections 1,2,3,4,5]
+[--vehicles reference_spacecraft reference_spacecraft_rarefied]``.
 """
 
 from __future__ import annotations
@@ -39,47 +41,50 @@ COLD = """
 import json, time
 start = time.perf_counter()
 from aeroassist_ros.core.planner.plane_change import PlaneChangePlanner
-planner = PlaneChangePlanner()
+from aeroassist_ros.core.vehicle import load_vehicle
+planner = PlaneChangePlanner(vehicle=load_vehicle({vehicle!r}))
 before = time.perf_counter() - start
-result = planner.solve({delta_i}, validate=False)
-planned = time.perf_counter() - start
+result = planner.solve({delta_i})
 solved = before + result.planning_time_s
-from aeroassist_ros.core.planner.plane_change_result import reintegrate
-check = reintegrate(result)
-print(json.dumps({{'solved': solved, 'planned': planned,
+check = result.reintegration
+print(json.dumps({{'solved': solved, 'planned': solved,
                    'checked': time.perf_counter() - start,
                    'iterations': sum(result.iterations.values()),
                    'by_solve': result.iterations, 'stages': result.timings,
-                   'propellant': result.propellant_fraction,
-                   'lands': check.lands_in_target, 'radius_error_m': check.radius_error_m}}))
+                   'propellant': result.propellant_fraction, 'intervals': result.intervals,
+                   'lands': check.lands_in_target and check.limits_respected,
+                   'radius_error_m': check.radius_error_m}}))
 """
 
 PAPER = {5.0: {'propellant': 0.12, 'propulsive': 0.17, 'thrust': '21.8 kN, 1984-2131 s'},
          10.0: {'propellant': 0.22, 'propulsive': 0.30, 'thrust': '58 kN, 1853-1968 s'}}
 
 
-def section_cold(repeats: int) -> None:
+def section_cold(repeats: int, vehicles: list[str], angles: list[float]) -> None:
     """Section 1: fresh processes."""
     print(f'1. Cold start in a fresh process (import, vehicle, atmosphere, problem, solver build, '
-          f'guesses, multi-start, final mesh, coast refinement), median of {repeats}')
-    print('   solved: the optimal plan (before profiles); planned: with the full-timeline '
-          'profiles; checked: with the re-integration')
-    print(f'{"Delta i":>8}{"solved s":>10}{"planned s":>11}{"checked s":>11}{"iter":>6}'
-          f'{"m_p/m_i":>9}{"lands":>7}  stages (median s)')
-    for delta_i in (5.0, 10.0):
-        rows = []
-        for _ in range(repeats):
-            out = subprocess.run([sys.executable, '-c', COLD.format(delta_i=delta_i)],
-                                 capture_output=True, text=True, check=True)
-            rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
-        stages = {k: statistics.median(r['stages'][k] for r in rows) for k in rows[0]['stages']}
-        print(f'{delta_i:8.1f}{statistics.median(r["solved"] for r in rows):10.2f}'
-              f'{statistics.median(r["planned"] for r in rows):11.2f}'
-              f'{statistics.median(r["checked"] for r in rows):11.2f}'
-              f'{statistics.median(r["iterations"] for r in rows):6.0f}'
-              f'{rows[0]["propellant"]:9.4f}{str(all(r["lands"] for r in rows)):>7}  '
-              + ', '.join(f'{k[:-2]} {v:.2f}' for k, v in stages.items()))
-        print(f'{"":8}iterations per solve: {rows[0]["by_solve"]}')
+          f'guesses, multi-start, final mesh, coast refinement, re-integration and the mesh '
+          f'refinements it asks for), median of {repeats}')
+    print('   solved: the checked plan; total: the whole process')
+    for vehicle in vehicles:
+        print(f'  {vehicle}')
+        print(f'{"Delta i":>8}{"solved s":>10}{"total s":>9}{"iter":>6}{"mesh":>6}'
+              f'{"m_p/m_i":>9}{"lands":>7}  stages (median s)')
+        for delta_i in angles:
+            rows = []
+            for _ in range(repeats):
+                out = subprocess.run([sys.executable, '-c',
+                                      COLD.format(delta_i=delta_i, vehicle=vehicle)],
+                                     capture_output=True, text=True, check=True)
+                rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
+            stages = {k: statistics.median(r['stages'].get(k, 0.0) for r in rows)
+                      for k in rows[0]['stages']}
+            print(f'{delta_i:8.1f}{statistics.median(r["solved"] for r in rows):10.2f}'
+                  f'{statistics.median(r["checked"] for r in rows):9.2f}'
+                  f'{statistics.median(r["iterations"] for r in rows):6.0f}'
+                  f'{rows[0]["intervals"]:6d}'
+                  f'{rows[0]["propellant"]:9.4f}{str(all(r["lands"] for r in rows)):>7}  '
+                  + ', '.join(f'{k[:-2]} {v:.2f}' for k, v in stages.items()))
     print()
 
 
@@ -102,15 +107,26 @@ def section_warm(repeats: int) -> None:
     print()
 
 
-def section_growth(repeats: int, meshes: list[tuple[int, int]]) -> None:
-    """Section 3: final-mesh solve time against the number of collocation points."""
-    print('3. Growth with the final mesh (10 deg; each mesh started from the same coarse '
-          f'solution; median of {repeats})')
-    planner = PlaneChangePlanner()
-    coarse = planner.solve(10.0, validate=False,
+def section_growth(repeats: int, meshes: list[tuple[int, int]], vehicles: list[str]) -> None:
+    """Section 3: mesh-refinement study."""
+    print('3. Mesh refinement (each mesh started from the same coarse solution; median of '
+          f'{repeats}; no automatic refinement: the mesh as given)')
+    for vehicle in vehicles:
+        for delta_i in (5.0, 10.0):
+            print(f'  {vehicle}, {delta_i:g} deg')
+            _growth(repeats, meshes, vehicle, delta_i)
+    print()
+
+
+def _growth(repeats: int, meshes: list[tuple[int, int]], vehicle: str, delta_i: float) -> None:
+    from aeroassist_ros.core.vehicle import load_vehicle
+    planner = PlaneChangePlanner(PlaneChangeConfig().with_overrides({'mesh_refinements': 0}),
+                                 load_vehicle(vehicle))
+    coarse = planner.solve(delta_i, validate=False,
                            transcription=planner.config.coarse_transcription)
     print(f'{"mesh":>7}{"points":>7}{"vars":>7}{"build s":>9}{"solve s":>9}{"iter":>6}'
-          f'{"ms/iter":>9}{"m_p/m_i":>10}{"a err m":>9}{"lands":>7}')
+          f'{"ms/iter":>9}{"m_p/m_i":>10}{"change":>10}{"a err m":>9}{"lands":>7}')
+    previous = None
     for intervals, degree in meshes:
         settings = TranscriptionSettings(intervals=intervals, degree=degree, control='linear')
         times = []
@@ -122,21 +138,29 @@ def section_growth(repeats: int, meshes: list[tuple[int, int]]) -> None:
             start = time.perf_counter()
             solution = solver.solve(coarse.solution, coarse.constants)
             times.append(time.perf_counter() - start)
-        result = planner.solve(10.0, warm_start=coarse, transcription=settings)
+        result = planner.solve(delta_i, warm_start=coarse, transcription=settings)
         check = result.reintegration
         median = statistics.median(times)
+        change = (f'{result.propellant_fraction - previous:+10.1e}' if previous is not None
+                  else f'{"":>10}')
+        previous = result.propellant_fraction
         print(f'{intervals:3d}x{degree:<3d}{intervals * degree:7d}{solver.nlp.size[0]:7d}'
               f'{build:9.2f}{median:9.2f}{solution.iterations:6d}'
               f'{1e3 * median / max(solution.iterations, 1):9.1f}'
-              f'{result.propellant_fraction:10.5f}{check.radius_error_m:9.0f}'
+              f'{result.propellant_fraction:10.5f}{change}{check.radius_error_m:9.0f}'
               f'{str(check.lands_in_target):>7}')
-    print()
 
 
-def section_spread() -> None:
+def section_spread(vehicles: list[str]) -> None:
     """Section 4: every guess variant on the coarse mesh."""
-    print('4. Multi-start spread: every documented guess variant, coarse mesh (8 x 5)')
-    planner = PlaneChangePlanner()
+    from aeroassist_ros.core.vehicle import load_vehicle
+    for vehicle in vehicles:
+        print(f'4. Multi-start spread: every documented guess variant, coarse mesh (8 x 5), '
+              f'{vehicle}')
+        _spread(PlaneChangePlanner(vehicle=load_vehicle(vehicle)))
+
+
+def _spread(planner: PlaneChangePlanner) -> None:
     solver = planner.coarse_solver()
     for delta_i in (5.0, 10.0, 20.0):
         constants = planner.problem.constants_for(delta_i)
@@ -246,19 +270,22 @@ def main() -> None:
     parser.add_argument('--repeats', type=int, default=5, help='runs per median (default 5)')
     parser.add_argument('--sections', default='1,2,3,4,5,6,7', help='comma-separated sections')
     parser.add_argument('--quick', action='store_true', help='fewer meshes and sweep points')
+    parser.add_argument('--vehicles', nargs='+',
+                        default=['reference_spacecraft', 'reference_spacecraft_rarefied'],
+                        help='vehicle files of sections 1, 3 and 4')
     args = parser.parse_args()
     sections = {int(s) for s in args.sections.split(',')}
     repeats = max(1, args.repeats)
     if 1 in sections:
-        section_cold(repeats)
+        section_cold(repeats, args.vehicles, [5.0, 10.0] if args.quick
+                     else [1.0, 5.0, 10.0, 20.0, 30.0])
     if 2 in sections:
         section_warm(repeats)
     if 3 in sections:
-        meshes = [(8, 5), (15, 6), (30, 6)] if args.quick else \
-            [(8, 5), (10, 5), (12, 6), (15, 6), (20, 6), (30, 6), (40, 6)]
-        section_growth(max(1, repeats - 2), meshes)
+        meshes = [(15, 6), (30, 6)] if args.quick else [(15, 6), (30, 6), (60, 6)]
+        section_growth(max(1, repeats - 2), meshes, args.vehicles)
     if 4 in sections:
-        section_spread()
+        section_spread(args.vehicles)
     if 5 in sections:
         sweep = [1.0, 2.0, 5.0, 10.0, 20.0, 30.0] if args.quick else \
             [1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0, 18.0, 20.0, 22.0, 25.0,

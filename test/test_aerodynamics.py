@@ -29,7 +29,11 @@ import pytest
 from scipy import integrate
 
 DEG = math.pi / 180.0
-REF = {'mach': 21.0, 'knudsen': 0.07, 'freestream_temperature_K': 198.64}
+#: Table 1's condition of the default vehicle (DESIGN.md 4.4: M = 21, the Knudsen number of
+#: 80 km with the vehicle's Knudsen length, US76 temperature at 80 km).
+_TABLE = load_vehicle().config.aerodynamics
+REF = {'mach': _TABLE.table_mach, 'knudsen': _TABLE.table_knudsen,
+       'freestream_temperature_K': _TABLE.table_freestream_temperature_K}
 
 # Table 1 exactly as printed in the paper (C_mx x 10, C_my x 10^3, C_mz x 10^3), beta = 0, 5, 10.
 PRINTED_ALPHA = [-45, -35, -25, -15, -10, -5, 0, 5, 10, 15, 25, 35, 45]
@@ -78,8 +82,9 @@ def model():
     return load_vehicle().aerodynamics
 
 
-def coefficient_vector(model, alpha, beta, mach=21.0, knudsen=0.07, controls=(0.0, 0.0, 0.0),
-                       temperature=198.64) -> np.ndarray:
+def coefficient_vector(model, alpha, beta, mach=REF['mach'], knudsen=REF['knudsen'],
+                       controls=(0.0, 0.0, 0.0),
+                       temperature=REF['freestream_temperature_K']) -> np.ndarray:
     return np.array(model.coefficients(alpha, beta, mach, knudsen, ControlDeflections(*controls),
                                        temperature))
 
@@ -286,7 +291,7 @@ def test_data_file_holds_the_printed_table_as_true_values():
 
 def test_table_reproduced_exactly_at_every_grid_point(model):
     """
-    All 6 coefficients at 13 x 5 points (beta mirrored), spline and full model at Kn = 0.07.
+    All 6 coefficients at 13 x 5 points (beta mirrored), spline and model at Table 1's condition.
 
     The C_mx column is read with the vehicle's configured scale (README: Table 1 rolling moment).
     """
@@ -358,8 +363,9 @@ def test_correction_is_the_panel_model_difference_and_vanishes_at_the_reference(
         total = coefficient_vector(model, a, b, mach, kn, temperature=t)
         at_ref = coefficient_vector(model, a, b)
         panel = np.array(model.panel_coefficients(a, b, mach, kn, ControlDeflections(), t))
-        panel_ref = np.array(model.panel_coefficients(a, b, 21.0, 0.07, ControlDeflections(),
-                                                      198.64))
+        panel_ref = np.array(model.panel_coefficients(a, b, REF['mach'], REF['knudsen'],
+                                                      ControlDeflections(),
+                                                      REF['freestream_temperature_K']))
         assert total - at_ref == pytest.approx(panel - panel_ref, abs=1e-13)
 
 
@@ -376,10 +382,17 @@ def test_more_rarefied_flow_gives_lower_lift_to_drag(model):
     assert model.max_lift_to_drag(26.0, 0.07, 198.64)[0] == pytest.approx(best[2], rel=0.02)
 
 
-def test_knudsen_reference_length_calibrates_80_km_to_0_07(model):
+def test_knudsen_number_is_the_papers_and_table_1_sits_at_80_km(model):
+    """Kn = lambda / L, L the overall length (Fig. 1: 8.62 m); Table 1's condition is 80 km."""
     ussa1976 = pytest.importorskip('ussa1976')
     mean_free_path = float(ussa1976.compute(z=np.array([80e3]))['mfp'].values[0])
-    assert model.knudsen_number(mean_free_path) == pytest.approx(0.07, rel=1e-4)
+    assert model.knudsen_reference_length_m == 8.62
+    assert model.knudsen_number(mean_free_path) == pytest.approx(mean_free_path / 8.62)
+    assert REF['knudsen'] == pytest.approx(mean_free_path / 8.62, rel=1e-3)
+    # The rarefied variant keeps the first calibration: Kn(80 km) = 0.07 as Table 1's header.
+    rarefied = load_vehicle('reference_spacecraft_rarefied').aerodynamics
+    assert rarefied.knudsen_number(mean_free_path) == pytest.approx(0.07, rel=1e-4)
+    assert rarefied.config.aerodynamics.table_knudsen == 0.07
 
 
 # -- control surfaces ----------------------------------------------------------------------------
@@ -600,7 +613,7 @@ def test_max_lift_to_drag_symbolic_derivatives_and_arrays(model):
                                                           ca.vertcat(m, kn))])
     value, alpha_star, jac = f(21.0, 0.07)
     jac = np.array(jac)
-    ref = model.max_lift_to_drag(**REF)
+    ref = model.max_lift_to_drag(21.0, 0.07, 198.64)
     assert float(value) == pytest.approx(ref[0], rel=1e-12)
     assert float(alpha_star) == pytest.approx(ref[1], rel=1e-10)
     for k, (dm, dk) in enumerate(((1e-4, 0.0), (0.0, 1e-6))):

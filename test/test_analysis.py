@@ -386,8 +386,9 @@ def test_report_has_the_paper_values_tracking_checks_and_figures(runs, tmp_path)
             assert (tmp_path / line.split('(')[1].rstrip(')')).is_file()
     statuses = {c.name: c.status for c in check_run(runs['case3_nominal'])}
     assert statuses['tracking of V'] == 'PASS' and statuses['tracking of Δi'] == 'PASS'
-    # The prescribed 75 km cruise is hotter than the limits: reported, not a constraint.
-    assert statuses['heat rate within its limit'] == 'INFO'
+    # The prescribed 75 km cruise is hotter than the wall-temperature limit (the radiative
+    # equilibrium of 43 W/cm^2 is 1730 K > 1666 K): reported, not a constraint.
+    assert statuses['wall temperature within its limit'] == 'INFO'
     strict = ReportConfig(speed_tolerance_m_s=1e-9)
     assert {c.name: c.status for c in check_run(runs['case3_nominal'], strict)}[
         'tracking of V'] == 'FAIL'

@@ -1,11 +1,14 @@
 # Copyright 2026 aeroassist_ros maintainers
 # SPDX-License-Identifier: Apache-2.0
 """
-The optimal scenario end to end: the plan, then the inverse simulation of its pass in 6-DOF.
+The optimal scenarios end to end: the plan, then the inverse simulation of its pass in 6-DOF.
 
-The 5 deg plane change (the faster of the two): the 6-DOF controls must make the vehicle fly
-the planned alpha and sigma and speed over the inverse-simulated window, burn what the plan
-burns, stay within the heating limits and leave the pass on the plan's orbit plane.
+The 5 and 10 deg plane changes: the 6-DOF controls must make the vehicle fly the planned alpha
+and sigma and speed over the inverse-simulated window (speed within 0.5 m/s), burn what the plan
+burns, stay within the heating limits, leave the pass on the plan's orbit plane, and move the
+surfaces at the plan's mesh edges no faster than anywhere else (the planned attitude has
+continuous rates and accelerations: a piecewise-linear alpha asked for a step of the
+deflections at every edge).
 """
 
 import math
@@ -17,19 +20,25 @@ import numpy as np
 import pytest
 
 
-@pytest.fixture(scope='module')
-def optimal_5deg():
-    scenario = load_scenario('optimal_5deg')
+@pytest.fixture(scope='module', params=['optimal_5deg', 'optimal_10deg'])
+def optimal_run(request):
+    scenario = load_scenario(request.param)
     histories, summary = run_optimal_scenario(scenario)
     return scenario, histories, summary
 
 
+@pytest.fixture(scope='module')
+def optimal_5deg(optimal_run):
+    return optimal_run
+
+
 def test_plan_lands_in_the_target_orbit(optimal_5deg):
-    _, _, summary = optimal_5deg
+    scenario, _, summary = optimal_5deg
     orbit = summary['final_orbit']
     assert abs(orbit['radius_m'] - (6_371_000.0 + 180_000.0)) < 1_000.0
     assert orbit['eccentricity'] < 1e-3
-    assert orbit['inclination_deg'] == pytest.approx(5.0, abs=0.01)
+    assert orbit['inclination_deg'] == pytest.approx(scenario.config.planner.delta_i_deg,
+                                                     abs=0.01)
     # Cheaper than the all-propulsive plane change at 5 deg.
     assert summary['propellant_fraction'] < summary['propulsive_comparison'][
         'propellant_fraction']
@@ -59,6 +68,30 @@ def test_inverse_simulation_flies_the_plan(optimal_5deg):
         math.degrees(planned_exit), abs=0.05)
     for name, index in inverse['chattering_index'].items():
         assert index < 1e-3, name
+
+
+def test_no_deflection_step_at_the_mesh_edges(optimal_run):
+    scenario, histories, summary = optimal_run
+    dt = scenario.config.inverse.step_s
+    entry, exit_ = summary['timeline_s']['interface_entry'], summary['timeline_s'][
+        'interface_exit']
+    intervals = summary['mesh']['intervals']
+    edges = entry + np.arange(intervals + 1) * (exit_ - entry) / intervals
+    t = histories['t']
+    middle = 0.5 * (t[1:] + t[:-1])
+    settled = middle > t[0] + 10.0  # the first seconds leave the trimmed initial state
+    near = np.zeros(middle.size, dtype=bool)
+    for edge in edges:
+        near |= np.abs(middle - edge) <= 1.0
+    assert np.any(near & settled)
+    surfaces = scenario.vehicle.control_surfaces
+    for name in ('elevator', 'aileron', 'rudder'):
+        step = np.abs(np.diff(histories[f'control/{name}']))
+        rate_step = getattr(surfaces, name).max_rate_rad_s * dt
+        at_edges = float(np.max(step[near & settled]))
+        elsewhere = float(np.percentile(step[~near & settled], 99))
+        assert at_edges <= rate_step, name
+        assert at_edges <= 2.0 * elsewhere + math.radians(1e-3), (name, at_edges, elsewhere)
 
 
 def test_window_refuses_thrust_in_thin_air():

@@ -54,7 +54,8 @@ from ..core.params import Config, param  # noqa: E402
 
 __all__ = ['FIGURE_OF_SCENARIO', 'FigureStyle', 'crossover', 'figure_case1', 'figure_case2',
            'figure_case3', 'figure_heating', 'figure_optimal', 'figure_overview',
-           'figure_sweep', 'figure_tracking', 'figures_for_runs', 'read_sweep', 'save_figure']
+           'figure_sweep', 'figure_tornado', 'figure_tracking', 'figures_for_runs', 'read_sweep',
+           'save_figure']
 
 #: The paper figure each default scenario reproduces (a scenario file's ``paper.figure`` wins).
 FIGURE_OF_SCENARIO = {'case1': 'Fig. 2', 'case1_onoff': 'Fig. 2', 'case2': 'Fig. 3',
@@ -704,7 +705,9 @@ def crossover(delta_i_deg: Any, aeroassisted: Any, propulsive: Any) -> list[floa
 @_styled
 def figure_sweep(delta_i_deg: Any, aeroassisted_fraction: Any, propulsive_fraction: Any,
                  paper_points: Mapping[float, tuple[float, float]] | None = None,
-                 style: FigureStyle = _DEFAULT_STYLE) -> Figure:
+                 style: FigureStyle = _DEFAULT_STYLE,
+                 others: Mapping[str, Any] | None = None,
+                 label: str = 'aeroassisted (optimal plan)') -> Figure:
     """
     Propellant fraction m_p/m_i against Δi_f: aeroassisted (optimal) and all-propulsive.
 
@@ -719,6 +722,10 @@ def figure_sweep(delta_i_deg: Any, aeroassisted_fraction: Any, propulsive_fracti
         10 deg; ``{}`` for none).
     style
         Sizes and rendering.
+    others
+        Further aeroassisted series (label -> m_p/m_i at the same Δi), e.g. another vehicle.
+    label
+        Legend label of ``aeroassisted_fraction``.
 
     Raises
     ------
@@ -741,7 +748,10 @@ def figure_sweep(delta_i_deg: Any, aeroassisted_fraction: Any, propulsive_fracti
     fig, axes = _grid(1, 1, style, r'Propellant for a plane change $\Delta i_f$: aeroassisted '
                       'vs all-propulsive', sharex=False)
     ax = axes[0, 0]
-    ax.plot(x, aero, 'o-', color='C0', markersize=3, label='aeroassisted (optimal plan)')
+    ax.plot(x, aero, 'o-', color='C0', markersize=3, label=label)
+    for k, (name, values) in enumerate((others or {}).items()):
+        ax.plot(x, np.asarray(values, dtype=float), '^--', color=f'C{k + 4}', markersize=3,
+                label=name)
     ax.plot(x, prop, 's-', color='C3', markersize=3, label='all-propulsive')
     ax.fill_between(x, aero, prop, where=np.isfinite(aero) & (aero < prop), color='C0',
                     alpha=0.12, label='aeroassisted saves', interpolate=True)
@@ -760,6 +770,59 @@ def figure_sweep(delta_i_deg: Any, aeroassisted_fraction: Any, propulsive_fracti
     ax.set_ylabel(r'$m_p / m_i$ [1]')
     ax.set_ylim(bottom=0.0)
     ax.legend(loc='upper left', frameon=False)
+    return fig
+
+
+def figure_tornado(rows: Sequence[Mapping[str, Any]],
+                   style: FigureStyle = _DEFAULT_STYLE) -> Figure:
+    """
+    Tornado chart of a sensitivity study: change of m_p/m_i per case, a panel per Δi_f.
+
+    Parameters
+    ----------
+    rows
+        Rows of :func:`aeroassist_ros.core.planner.sensitivity.sensitivity_study`
+        (``delta_i_deg``, ``factor``, ``case``, ``propellant_fraction``, ``change``); the
+        baseline row of each Δi_f gives the panel's reference value; a case without a plan is
+        drawn as a cross at zero and labelled "no plan".
+    style
+        Sizes and rendering.
+
+    Raises
+    ------
+    AnalysisError
+        No baseline row.
+
+    """
+    angles = sorted({float(r['delta_i_deg']) for r in rows})
+    bases = {float(r['delta_i_deg']): float(r['propellant_fraction']) for r in rows
+             if r['factor'] == 'baseline'}
+    if not angles or any(a not in bases for a in angles):
+        raise AnalysisError('tornado: every Delta i_f needs its baseline row')
+    cases = [r for r in rows if r['factor'] != 'baseline']
+    labels = list(dict.fromkeys(f"{r['factor']}: {r['case']}" for r in cases))
+    style = dataclasses.replace(style, panel_height_in=max(3.0, 0.32 * len(labels) + 1.0))
+    fig, axes = _grid(1, len(angles), style, r'Sensitivity of the optimal $m_p/m_i$ to what '
+                      'the paper leaves open', sharex=False)
+    for ax, angle in zip(axes[0], angles):
+        own = {f"{r['factor']}: {r['case']}": r for r in cases
+               if float(r['delta_i_deg']) == angle}
+        changes = [float(own[k]['change']) if k in own else math.nan for k in labels]
+        order = np.argsort([-abs(c) if math.isfinite(c) else 0.0 for c in changes])
+        y = np.arange(len(labels))
+        values = np.array([changes[i] for i in order])
+        colors = ['C3' if v > 0 else 'C0' for v in np.nan_to_num(values)]
+        ax.barh(y, np.nan_to_num(values), color=colors)
+        for k, i in enumerate(order):
+            if not math.isfinite(changes[i]):
+                ax.plot(0.0, k, 'kx')
+                ax.annotate('no plan', (0.0, k), xytext=(4, -3), textcoords='offset points',
+                            fontsize=style.font_size_pt)
+        ax.set_yticks(y, [labels[i] for i in order], fontsize=style.font_size_pt)
+        ax.invert_yaxis()
+        ax.axvline(0.0, color='0.2', linewidth=0.8)
+        ax.set_xlabel(rf'change of $m_p/m_i$ (baseline {bases[angle]:.4f}) [1]')
+        ax.set_title(rf'$\Delta i_f$ = {angle:g} deg', fontsize=style.font_size_pt + 1)
     return fig
 
 

@@ -68,16 +68,24 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                              'config/planner/plane_change.yaml), repeatable')
     parser.add_argument('--config', type=Path, default=None,
                         help='planner settings YAML (default: config/planner/plane_change.yaml)')
-    parser.add_argument('--vehicle', default='reference_spacecraft',
-                        help='vehicle name in config/vehicles or a YAML path')
+    parser.add_argument('--vehicle', nargs='+', default=['reference_spacecraft'],
+                        metavar='VEHICLE',
+                        help='vehicle name in config/vehicles or a YAML path; with --sweep, '
+                             'several (one sweep each, drawn together)')
     parser.add_argument('--no-check', action='store_true',
                         help='skip the re-integration with the independent propagator')
     parser.set_defaults(command_run=run)
     return parser
 
 
-def run_sweep(args: argparse.Namespace, config: Any, vehicle: Any) -> int:
-    """Plan a list of Delta i_f by continuation; write ``sweep.csv`` and ``sweep.png``."""
+def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int:
+    """
+    Plan a list of Delta i_f by continuation; write ``sweep.csv`` and ``sweep.png``.
+
+    ``sweep.csv`` columns: ``delta_i_deg``, ``aeroassisted_fraction`` (the first vehicle),
+    ``propulsive_fraction``, then ``aeroassisted_fraction_<vehicle>`` and
+    ``lands_in_target_<vehicle>`` for every vehicle (empty fractions where no plan was found).
+    """
     from ..analysis.figures import crossover, figure_sweep, save_figure
     from ..core.planner.plane_change import PlaneChangePlanner
     try:
@@ -91,23 +99,45 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicle: Any) -> int:
         return 2
     out = args.out if args.out is not None else Path('plan_sweep')
     out.mkdir(parents=True, exist_ok=True)
-    planner = PlaneChangePlanner(config, vehicle)
-    results = planner.sweep(values, validate=not args.no_check)
-    rows = [(v, r.propellant_fraction, r.propulsive.best.propellant_fraction)
-            for v, r in zip(values, results)]
+    fractions: dict[str, np.ndarray] = {}
+    landed: dict[str, list[bool]] = {}
+    propulsive = np.full(len(values), np.nan)
+    for vehicle in vehicles:
+        results = PlaneChangePlanner(config, vehicle).sweep(values, validate=not args.no_check)
+        fractions[vehicle.name] = np.array([r.propellant_fraction for r in results])
+        landed[vehicle.name] = [bool(r.reintegration is not None and
+                                     r.reintegration.lands_in_target and
+                                     r.reintegration.limits_respected) for r in results]
+        propulsive = np.array([r.propulsive.best.propellant_fraction for r in results])
+    names = list(fractions)
     with open(out / 'sweep.csv', 'w', encoding='utf-8') as handle:
-        handle.write('delta_i_deg,aeroassisted_fraction,propulsive_fraction\n')
-        for row in rows:
-            handle.write(','.join(f'{x:.6g}' for x in row) + '\n')
-    delta, aero, prop = (np.array(column) for column in zip(*rows))
-    save_figure(figure_sweep(delta, aero, prop), out, 'sweep', ('png',))
-    print(f'{"Delta i_f [deg]":>16s} {"aeroassisted":>13s} {"propulsive":>11s}')
-    for row in rows:
-        print(f'{row[0]:16g} {row[1]:13.4f} {row[2]:11.4f}')
-    angles = crossover(delta, aero, prop)
-    print('crossover: ' + (', '.join(f'{a:.2f} deg' for a in angles) if angles
-                           else 'none in the sweep'))
+        handle.write(','.join(['delta_i_deg', 'aeroassisted_fraction', 'propulsive_fraction',
+                               *(f'aeroassisted_fraction_{n}' for n in names),
+                               *(f'lands_in_target_{n}' for n in names)]) + '\n')
+        for k, value in enumerate(values):
+            cells = [f'{value:.6g}', f'{fractions[names[0]][k]:.6g}', f'{propulsive[k]:.6g}',
+                     *(f'{fractions[n][k]:.6g}' for n in names),
+                     *(str(landed[n][k]) for n in names)]
+            handle.write(','.join(cells) + '\n')
+    delta = np.array(values)
+    save_figure(figure_sweep(delta, fractions[names[0]], propulsive, label=names[0],
+                             others={n: fractions[n] for n in names[1:]}),
+                out, 'sweep', ('png',))
+    print(f'{"Delta i_f [deg]":>16s} ' + ' '.join(f'{n:>30s}' for n in names)
+          + f' {"propulsive":>11s}')
+    for k, value in enumerate(values):
+        print(f'{value:16g} ' + ' '.join(
+            f'{fractions[n][k]:24.4f} {"lands" if landed[n][k] else "MISSES":>5s}'
+            for n in names) + f' {propulsive[k]:11.4f}')
+    for name in names:
+        angles = crossover(delta, fractions[name], propulsive)
+        print(f'crossover ({name}): ' + (', '.join(f'{a:.2f} deg' for a in angles) if angles
+                                         else 'none in the sweep'))
     print(f'wrote {out / "sweep.csv"} and {out / "sweep.png"}')
+    if not args.no_check and not all(all(v) for v in landed.values()):
+        print('aeroassist plan: a re-integrated plan of the sweep missed the target orbit or a '
+              'heating limit (sweep.csv: lands_in_target_*)', file=sys.stderr)
+        return 1
     return 0
 
 
@@ -124,18 +154,22 @@ def run(args: argparse.Namespace) -> int:
         if args.delta_i_deg is not None:
             config = config.with_overrides({'delta_i_deg': args.delta_i_deg},
                                            source='--delta-i-deg')
-        vehicle = load_vehicle(args.vehicle)
+        vehicles = [load_vehicle(name) for name in args.vehicle]
     except ConfigError as error:
         print(f'aeroassist plan: {error}', file=sys.stderr)
         return 2
     if args.sweep is not None:
         try:
-            return run_sweep(args, config, vehicle)
+            return run_sweep(args, config, vehicles)
         except (PlaneChangeUnreachable, PlannerError) as error:
             print(f'aeroassist plan: {error}', file=sys.stderr)
             return 3
+    if len(vehicles) > 1:
+        print('aeroassist plan: --vehicle: one vehicle for a plan (several only with --sweep)',
+              file=sys.stderr)
+        return 2
     out = args.out if args.out is not None else Path(f'plan_{args.delta_i_deg:g}deg')
-    planner = PlaneChangePlanner(config, vehicle)
+    planner = PlaneChangePlanner(config, vehicles[0])
     try:
         result = planner.solve(config.delta_i_deg, validate=not args.no_check)
     except (PlaneChangeUnreachable, PlannerError) as error:

@@ -22,7 +22,11 @@ from .histories import heating_along
 from .propagation import altitude_crossing, apoapsis, propagate, PropagatorConfig
 from .vehicle import load_vehicle, Vehicle
 
-__all__ = ['format_showcase', 'showcase']
+__all__ = ['VARIANTS', 'format_showcase', 'showcase']
+
+#: Vehicle files the showcase puts side by side (DESIGN.md 4.4: the paper's Kn = lambda / L,
+#: and the first calibration, Kn(80 km) = 0.07).
+VARIANTS = ('reference_spacecraft', 'reference_spacecraft_rarefied')
 
 
 def _aerothermal_row(vehicle: Vehicle, atmosphere: US76Atmosphere, altitude_m: float,
@@ -40,7 +44,8 @@ def _aerothermal_row(vehicle: Vehicle, atmosphere: US76Atmosphere, altitude_m: f
             'heat_rate_W_cm2': float(heat[0]) / 1e4, 'wall_temperature_K': float(wall[0])}
 
 
-def showcase(vehicle: Vehicle | None = None, speed_m_s: float = 7315.0) -> dict[str, Any]:
+def showcase(vehicle: Vehicle | None = None, speed_m_s: float = 7315.0,
+             variants: tuple[str, ...] = VARIANTS) -> dict[str, Any]:
     """
     Figures of the physics core for the reference vehicle.
 
@@ -51,14 +56,17 @@ def showcase(vehicle: Vehicle | None = None, speed_m_s: float = 7315.0) -> dict[
         80, 85 and 90 km at ``speed_m_s``; ``orbit``: the 180 km circular orbit (inertial and
         Earth-relative speed, period) and its propagation over one period in vacuum (radius
         drift); ``entry``: a zero-lift deorbit from 180 km with a 60 m/s retro impulse to
-        the 120 km crossing (time, speed, flight-path angle) and on to periapsis.
+        the 120 km crossing (time, speed, flight-path angle) and on to periapsis;
+        ``variants``: the ``aerothermal`` rows of each vehicle file named in ``variants``.
 
     """
     vehicle = vehicle or load_vehicle()
     atmosphere = US76Atmosphere()
     earth = DEFAULT_EARTH
-    rows = [_aerothermal_row(vehicle, atmosphere, h, speed_m_s)
-            for h in (75e3, 80e3, 85e3, 90e3)]
+    altitudes = (75e3, 80e3, 85e3, 90e3)
+    rows = [_aerothermal_row(vehicle, atmosphere, h, speed_m_s) for h in altitudes]
+    others = {name: [_aerothermal_row(load_vehicle(name), atmosphere, h, speed_m_s)
+                     for h in altitudes] for name in variants}
 
     radius = earth.radius_m + 180e3
     period = float(orbital_period(radius, earth.mu_m3_s2))
@@ -86,6 +94,8 @@ def showcase(vehicle: Vehicle | None = None, speed_m_s: float = 7315.0) -> dict[
                   'earth_relative_speed_m_s': v_rel, 'period_s': period,
                   'radius_drift_one_period_m': drift},
         'entry': {'retro_impulse_m_s': 60.0},
+        'vehicle': vehicle.name,
+        'variants': others,
     }
     if crossing.t.size:
         xs = crossing.states[0]
@@ -98,13 +108,22 @@ def showcase(vehicle: Vehicle | None = None, speed_m_s: float = 7315.0) -> dict[
 
 def format_showcase(data: dict[str, Any]) -> str:
     """Text rendering of :func:`showcase` (tables of fixed-width columns)."""
-    lines = ['Reference spacecraft, transition-regime aerodynamics (Table 1 + Appendix A), '
-             f'V = {data["aerothermal"][0]["speed_m_s"]:.0f} m/s, US76:',
-             '  h [km]    Mach     Kn      (L/D)max  alpha* [deg]  q [W/cm^2]  T_w [K]']
-    for row in data['aerothermal']:
-        lines.append(f'  {row["altitude_km"]:6.1f}  {row["mach"]:6.2f}  {row["knudsen"]:8.4f}'
-                     f'  {row["ld_max"]:8.3f}  {row["alpha_at_ld_max_deg"]:12.2f}'
-                     f'  {row["heat_rate_W_cm2"]:10.2f}  {row["wall_temperature_K"]:7.0f}')
+    speed = data['aerothermal'][0]['speed_m_s']
+    tables = {data.get('vehicle', 'reference_spacecraft'): data['aerothermal']}
+    tables.update({name: rows for name, rows in data.get('variants', {}).items()
+                   if name not in tables})
+    lines: list[str] = []
+    for name, rows in tables.items():
+        if lines:
+            lines.append('')
+        lines += [f'{name}: transition-regime aerodynamics (Table 1 + Appendix A), '
+                  f'V = {speed:.0f} m/s, US76:',
+                  '  h [km]    Mach       Kn     (L/D)max  alpha* [deg]  q [W/cm^2]  T_w [K]']
+        for row in rows:
+            lines.append(f'  {row["altitude_km"]:6.1f}  {row["mach"]:6.2f}  '
+                         f'{row["knudsen"]:9.2e}  {row["ld_max"]:8.3f}  '
+                         f'{row["alpha_at_ld_max_deg"]:12.2f}  {row["heat_rate_W_cm2"]:10.2f}'
+                         f'  {row["wall_temperature_K"]:7.0f}')
     orbit = data['orbit']
     lines += ['',
               f'Circular orbit at {orbit["altitude_km"]:.0f} km: inertial speed '

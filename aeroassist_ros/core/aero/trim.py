@@ -13,19 +13,19 @@ rate, 1e-3 rad/s) needs a moment four orders of magnitude below what a degree of
 so C_my = 0 is the trim condition of the planned flight (Etkin and Reid, Dynamics of Flight,
 section 2.4; the rate terms are left to the inverse simulation).
 
-How delta_e* is represented (a smooth trim table): the root of C_my = 0 nearest to zero deflection
-(bracketed by a scan of the deflection range, then safeguarded Newton steps with exact
+How delta_e* is represented (a smooth trim table): the root of C_my = 0 nearest to zero
+deflection (bracketed by a scan of the deflection range, then safeguarded Newton steps with exact
 derivatives), for a grid of (alpha, log10 Kn, M) at the table's free-stream temperature (where
 no deflection trims, the limit with the smaller moment), then a cubic B-spline of the solutions,
 clamped to the deflection limits. The table is computed once per vehicle and kept in the cache
 folder of :mod:`..compiled` (about 2 s to compute). It covers Kn from 1e-5 to 1 (clamped
 outside: the bridging weight is 1 - 7e-6 below 1e-5, and above Kn = 1 the dynamic pressure of
-the pass is below 50 Pa even for the rarefied vehicle variant) and M from 10 to 34. The planner's expressions therefore stay one B-spline plus one
-evaluation of the aerodynamic model, smooth with exact first and second derivatives for IPOPT
-(an exact trim condition in the program would add a control and a path equality per point). The
-residual C_my of the interpolated deflection, and of the free-stream temperature differing from
-the table's, is checked by the tests (at most a few 1e-6 over the planned pass, against 6e-4 per
-degree of elevator).
+the pass is below 50 Pa even for the rarefied vehicle variant) and M from 10 to 34. The
+planner's expressions therefore stay one B-spline plus one evaluation of the aerodynamic model,
+smooth with exact first and second derivatives for IPOPT (an exact trim condition in the
+program would add a control and a path equality per point). The C_my left by the interpolated
+deflection, and by the free-stream temperature differing from the table's, is checked by the
+tests: below 1e-5 over the planned pass, what 0.02 deg of elevator gives (6e-4 per degree).
 """
 
 from __future__ import annotations

@@ -69,7 +69,7 @@ from .solve import IpoptSettings, OcpSolver, PlannerError
 from .transcription import TranscriptionSettings
 from ..constants import DEG
 from ..eom.common import BufferedFunction, flight_condition
-from ..eom.point_mass import POINT_MASS_STATES, point_mass_rhs, PointMassModel
+from ..eom.point_mass import point_mass_rhs, POINT_MASS_STATES, PointMassModel
 from ..frames import DEFAULT_EARTH, Earth
 from ..interfaces import AerodynamicModel, AtmosphereModel
 from ..ops import ops_for
@@ -79,9 +79,9 @@ from ..vehicle import Vehicle
 
 __all__ = ['CONSTANT_NAMES', 'CONTROL_NAMES', 'FLIGHT_CONTROL_NAMES', 'FLIGHT_STATES',
            'GUESS_VARIANTS', 'GuessSettings', 'PARAMETER_NAMES', 'PlaneChangeConfig',
-           'PlaneChangePlanner', 'PlaneChangeProblem', 'PlaneChangeUnreachable', 'STATE_NAMES', 'WarmStartSolver', 'heat_limited_altitude',
-           'load_plane_change_config', 'max_lift_to_drag', 'plane_change_guess',
-           'plane_change_problem']
+           'PlaneChangePlanner', 'PlaneChangeProblem', 'PlaneChangeUnreachable', 'STATE_NAMES',
+           'WarmStartSolver', 'heat_limited_altitude', 'load_plane_change_config',
+           'max_lift_to_drag', 'plane_change_guess', 'plane_change_problem']
 
 STATE_NAMES = ('speed_m_s', 'flight_path_angle_rad', 'heading_rad', 'latitude_rad',
                'longitude_rad', 'radius_m', 'mass_kg', 'angle_of_attack_rad', 'bank_angle_rad',
@@ -669,7 +669,8 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
                      'temperature_K', 'dynamic_pressure_Pa'])
     return PlaneChangeProblem(
         ocp=ocp, config=config, vehicle=vehicle, atmosphere=atmosphere, heating=heat,
-        earth=earth, model=model, aerodynamics=aero, constants=constants, thrust_max_N=t_max, initial_mass_kg=m_i,
+        earth=earth, model=model, aerodynamics=aero, constants=constants, thrust_max_N=t_max,
+        initial_mass_kg=m_i,
         exhaust_velocity_m_s=exhaust, orbit_radius_m=r_orbit, target_radius_m=r_target,
         interface_radius_m=r_ei, diagnostics=diagnostics)
 

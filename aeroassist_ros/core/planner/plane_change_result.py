@@ -505,11 +505,11 @@ def reintegrate(result: PlaneChangeResult, check_step_s: float = 1.0,
     tf = solution.final_time_s
     samples = t_entry + np.union1d(np.arange(0.0, tf, check_step_s), [tf])
 
-    def planned(t: float, x: np.ndarray) -> np.ndarray:
+    def flight_controls(t: float, x: np.ndarray) -> np.ndarray:
         tau = np.array([t - t_entry])
         return problem.flight_controls(solution.states_at(tau), solution.controls_at(tau))[0]
-    flown = propagate(model, down.final_state, (t_entry, t_entry + tf), planned, config=cfg,
-                      t_eval=samples)
+    flown = propagate(model, down.final_state, (t_entry, t_entry + tf), flight_controls,
+                      config=cfg, t_eval=samples)
     diag = _diagnostics(problem, flown.states, flown.controls)
 
     def failed(message: str) -> ReintegrationCheck:
