@@ -76,8 +76,8 @@ def test_case1_on_off_and_continuous_thrust_use_the_same_propellant(runs):
 
 def test_case2_mass_and_ailerons_as_the_paper_describes(runs):
     _, histories, summary = runs['case2']
-    # The paper: "the mass has changed of about 18 %" (ours within a few points of it).
-    assert 0.12 < summary['propellant_fraction'] < 0.22
+    # The paper: "the mass has changed of about 18 %" (with its Kn = lambda / L).
+    assert 0.17 <= summary['propellant_fraction'] <= 0.19
     ranges = {c: np.ptp(histories[f'control/{c}']) for c in ('elevator', 'aileron', 'rudder')}
     # "delta_a undergoes extremely small variations with respect to the other two".
     assert ranges['aileron'] < 0.2 * max(ranges['elevator'], ranges['rudder'])
@@ -96,6 +96,9 @@ def test_case3_nominal_and_redundant(runs):
     assert np.max(np.abs(nominal['control/elevator'] - redundant['control/elevator'])) < (
         math.radians(0.1))
     assert abs(s_nom['propellant_fraction'] - s_red['propellant_fraction']) < 0.005
+    # "the final m_p/m_i is a little more than 22 %".
+    for summary in (s_nom, s_red):
+        assert 0.22 <= summary['propellant_fraction'] <= 0.235
     # ... different ailerons and rudder ...
     assert np.max(np.abs(nominal['control/rudder'] - redundant['control/rudder'])) > (
         math.radians(1.0))

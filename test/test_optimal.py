@@ -39,9 +39,11 @@ def test_plan_lands_in_the_target_orbit(optimal_5deg):
     assert orbit['eccentricity'] < 1e-3
     assert orbit['inclination_deg'] == pytest.approx(scenario.config.planner.delta_i_deg,
                                                      abs=0.01)
-    # Cheaper than the all-propulsive plane change at 5 deg.
+    # Cheaper than the all-propulsive plane change, and at or below the paper's optimum
+    # (0.12 at 5 deg, 0.22 at 10 deg: the scenario files carry the paper's values).
     assert summary['propellant_fraction'] < summary['propulsive_comparison'][
         'propellant_fraction']
+    assert summary['propellant_fraction'] <= scenario.config.paper.propellant_fraction
 
 
 def test_inverse_simulation_flies_the_plan(optimal_5deg):

@@ -12,6 +12,7 @@ V_i = 7322 m/s.
 """
 
 import argparse
+import csv
 import json
 import math
 
@@ -245,3 +246,56 @@ def test_plan_command_rejects_an_unknown_key_before_solving(capsys):
     args = parser.parse_args(['plan', '--delta-i-deg', '5', '--set', 'heating_margn=0.1'])
     assert plan_command.run(args) == 2
     assert 'heating_margin' in capsys.readouterr().err
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('vehicle, delta_i', [('reference_spacecraft', 1.0),
+                                              ('reference_spacecraft', 20.0),
+                                              ('reference_spacecraft_rarefied', 5.0),
+                                              ('reference_spacecraft_rarefied', 30.0)])
+def test_default_plans_land_for_both_vehicles(vehicle, delta_i):
+    """Default settings (multi-start, 15 x 6 mesh, refined when the re-integration misses)."""
+    result = PlaneChangePlanner(load_plane_change_config(), load_vehicle(vehicle)).solve(delta_i)
+    check = result.reintegration
+    assert abs(check.radius_error_m) < 1000.0, check.as_dict()
+    assert check.eccentricity < 1e-3
+    assert abs(check.inclination_error_deg) < 0.01
+    assert check.max_heat_rate_W_cm2 <= check.heat_rate_limit_W_cm2
+    assert check.max_wall_temperature_K <= check.wall_temperature_limit_K
+    assert result.propellant_fraction < result.propulsive.best.propellant_fraction or \
+        delta_i < 2.0
+
+
+def test_a_coarse_mesh_that_misses_is_refined_until_the_plan_lands():
+    config = PlaneChangeConfig().with_overrides({**TEST_SETTINGS, 'transcription.intervals': 4,
+                                                 'transcription.degree': 4,
+                                                 'mesh_refinements': 3})
+    result = PlaneChangePlanner(config).solve(10.0)
+    assert result.mesh_refinements, 'a 4 x 4 mesh should not land at 10 deg'
+    first = result.mesh_refinements[0]
+    assert first['intervals'] == 4
+    assert abs(first['radius_error_m']) > 1000.0 or not first['limits_respected']
+    assert result.intervals == 4 * 2 ** len(result.mesh_refinements)
+    assert result.reintegration.lands_in_target and result.reintegration.limits_respected
+    assert result.summary()['mesh']['refinements'] == result.mesh_refinements
+
+
+def test_sensitivity_command_on_a_reduced_grid(tmp_path, capsys):
+    from aeroassist_ros.commands import sensitivity
+    parser = argparse.ArgumentParser()
+    sensitivity.add_parser(parser.add_subparsers(dest='command'))
+    args = parser.parse_args(
+        ['sensitivity', '--delta-i-deg', '5', '--factors', 'emissivity', '--out',
+         str(tmp_path), *[f'--set={k}={v}' for k, v in TEST_SETTINGS.items()]])
+    assert sensitivity.run(args) == 0
+    rows = {row['case']: row for row in csv.DictReader(
+        (tmp_path / 'sensitivity.csv').read_text().splitlines())}
+    assert len(rows) == 3
+    base = float(rows['paper reading (default vehicle)']['propellant_fraction'])
+    # A wall that radiates better stays below 1666 K at a higher heat rate: the pass can fly
+    # lower, in denser air, and turns the plane for less propellant.
+    assert float(rows['epsilon = 0.90']['propellant_fraction']) < base
+    assert float(rows['epsilon = 0.80']['propellant_fraction']) > base
+    assert all(row['lands_in_target'] == 'True' for row in rows.values())
+    assert (tmp_path / 'tornado.png').stat().st_size > 10_000
+    assert 'emissivity' in (tmp_path / 'sensitivity.md').read_text()
