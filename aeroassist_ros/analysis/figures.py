@@ -801,27 +801,31 @@ def figure_tornado(rows: Sequence[Mapping[str, Any]],
         raise AnalysisError('tornado: every Delta i_f needs its baseline row')
     cases = [r for r in rows if r['factor'] != 'baseline']
     labels = list(dict.fromkeys(f"{r['factor']}: {r['case']}" for r in cases))
+    change = {(float(r['delta_i_deg']), f"{r['factor']}: {r['case']}"): float(r['change'])
+              for r in cases}
+
+    def size(label: str) -> float:
+        values = [abs(change.get((a, label), math.nan)) for a in angles]
+        finite = [v for v in values if math.isfinite(v)]
+        return max(finite) if finite else 0.0
+    labels.sort(key=size, reverse=True)   # one order for every panel: the largest effect first
     style = dataclasses.replace(style, panel_height_in=max(3.0, 0.32 * len(labels) + 1.0))
     fig, axes = _grid(1, len(angles), style, r'Sensitivity of the optimal $m_p/m_i$ to what '
                       'the paper leaves open', sharex=False)
-    for ax, angle in zip(axes[0], angles):
-        own = {f"{r['factor']}: {r['case']}": r for r in cases
-               if float(r['delta_i_deg']) == angle}
-        changes = [float(own[k]['change']) if k in own else math.nan for k in labels]
-        order = np.argsort([-abs(c) if math.isfinite(c) else 0.0 for c in changes])
-        y = np.arange(len(labels))
-        values = np.array([changes[i] for i in order])
-        colors = ['C3' if v > 0 else 'C0' for v in np.nan_to_num(values)]
-        ax.barh(y, np.nan_to_num(values), color=colors)
-        for k, i in enumerate(order):
-            if not math.isfinite(changes[i]):
-                ax.plot(0.0, k, 'kx')
-                ax.annotate('no plan', (0.0, k), xytext=(4, -3), textcoords='offset points',
-                            fontsize=style.font_size_pt)
-        ax.set_yticks(y, [labels[i] for i in order], fontsize=style.font_size_pt)
+    y = np.arange(len(labels))
+    for k, (ax, angle) in enumerate(zip(axes[0], angles)):
+        values = np.array([change.get((angle, label), math.nan) for label in labels])
+        ax.barh(y, np.nan_to_num(values), color=['C3' if v > 0 else 'C0'
+                                                 for v in np.nan_to_num(values)])
+        for j in np.flatnonzero(~np.isfinite(values)):
+            ax.plot(0.0, j, 'kx')
+            ax.annotate('no plan', (0.0, j), xytext=(4, -3), textcoords='offset points',
+                        fontsize=style.font_size_pt)
+        ax.set_yticks(y, labels if k == 0 else [''] * len(labels),
+                      fontsize=style.font_size_pt)
         ax.invert_yaxis()
         ax.axvline(0.0, color='0.2', linewidth=0.8)
-        ax.set_xlabel(rf'change of $m_p/m_i$ (baseline {bases[angle]:.4f}) [1]')
+        ax.set_xlabel(rf'change of $m_p/m_i$ [1] (baseline {bases[angle]:.4f})')
         ax.set_title(rf'$\Delta i_f$ = {angle:g} deg', fontsize=style.font_size_pt + 1)
     return fig
 
