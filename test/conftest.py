@@ -3,7 +3,10 @@
 """
 Shared fixtures: an isolated ROS 2 environment per test session, node processes, waits.
 
-Before any test runs, the session gets its own ``ROS_DOMAIN_ID`` (derived from the pid and
+Before any test runs, the session gets its own compile cache (``AEROASSIST_CACHE_DIR`` in a
+temporary directory, removed at the end, shared by every test and node process of the session;
+``AEROASSIST_TEST_CACHE_DIR=DIR`` keeps one between sessions instead: the user's own cache is
+never read or written by the tests), its own ``ROS_DOMAIN_ID`` (derived from the pid and
 reserved with a lock file, so parallel sessions on one machine never share a domain; always
 <= 232 as Fast DDS requires), a ``ROS_LOG_DIR`` in a temporary directory, discovery limited to
 this machine, and the virtual environment as the ament prefix. Processes started from the tests
@@ -11,6 +14,8 @@ inherit it.
 
 Fixtures:
 
+- ``rng``: a numpy generator seeded from the test's own id, so a test draws the same samples
+  whatever runs before it (no module-level generators);
 - ``wait_for(condition, timeout, message)``: poll until ``condition()`` is true, else fail with
   ``message`` (never a fixed sleep);
 - ``node_processes``: start a Python module as a node process (``start('pkg.mod', *args)``),
@@ -32,11 +37,32 @@ import sys
 import tempfile
 import time
 from typing import Any, IO
+import zlib
 
+import numpy as np
 import pytest
 
-#: Domain ids tests may take: 141-232 and 1-99 (100-140 are left for interactive work).
-_TEST_DOMAINS = list(range(141, 233)) + list(range(1, 100))
+
+def _test_domains() -> list[int]:
+    """
+    Domain ids tests may take: 141-232 and 1-99 (100-140 are left for interactive work).
+
+    ``AEROASSIST_TEST_DOMAINS`` (e.g. ``80-119`` or ``10-19,30``) narrows them, for machines
+    where other work uses fixed ids without taking the lock files.
+    """
+    spec = os.environ.get('AEROASSIST_TEST_DOMAINS', '').strip()
+    if not spec:
+        return list(range(141, 233)) + list(range(1, 100))
+    domains: list[int] = []
+    for item in spec.split(','):
+        low, _, high = item.strip().partition('-')
+        domains += range(int(low), int(high or low) + 1)
+    if not domains or not all(0 <= d <= 232 for d in domains):
+        raise pytest.UsageError(f'AEROASSIST_TEST_DOMAINS={spec!r}: ids must be in 0-232')
+    return domains
+
+
+_TEST_DOMAINS = _test_domains()
 _session: dict[str, Any] = {}
 
 
@@ -66,7 +92,10 @@ def _reserve_domain_id() -> int:
 def private_domain():
     """Reserve another ROS domain id for one test (a killed node stays listed for seconds)."""
     taken = int(os.environ['ROS_DOMAIN_ID'])
-    for domain in [*range(232, 140, -1), *range(99, 0, -1)]:  # from the top of each range
+    # From the top of each range, away from where the sessions' picks start.
+    order = ([*range(232, 140, -1), *range(99, 0, -1)]
+             if not os.environ.get('AEROASSIST_TEST_DOMAINS') else _TEST_DOMAINS[::-1])
+    for domain in order:
         if domain == taken:
             continue
         lock = _lock_domain(domain)
@@ -84,6 +113,13 @@ def pytest_configure(config: pytest.Config) -> None:
         return
     _session['domain_id'] = _reserve_domain_id()
     _session['log_dir'] = tempfile.mkdtemp(prefix='aeroassist_ros-log-')
+    kept = os.environ.get('AEROASSIST_TEST_CACHE_DIR')
+    if kept:
+        Path(kept).mkdir(parents=True, exist_ok=True)
+        os.environ['AEROASSIST_CACHE_DIR'] = kept
+    else:
+        _session['cache_dir'] = tempfile.mkdtemp(prefix='aeroassist_ros-cache-')
+        os.environ['AEROASSIST_CACHE_DIR'] = _session['cache_dir']
     os.environ['ROS_DOMAIN_ID'] = str(_session['domain_id'])
     os.environ['ROS_LOG_DIR'] = _session['log_dir']
     os.environ.setdefault('AMENT_PREFIX_PATH', sys.prefix)
@@ -95,6 +131,8 @@ def pytest_configure(config: pytest.Config) -> None:
 def pytest_unconfigure(config: pytest.Config) -> None:
     """Remove the session's log directory and release its domain id."""
     shutil.rmtree(_session.pop('log_dir', ''), ignore_errors=True)
+    if 'cache_dir' in _session:
+        shutil.rmtree(_session.pop('cache_dir'), ignore_errors=True)
     lock = _session.pop('domain_lock', None)
     if lock is not None:
         lock.close()
@@ -112,6 +150,12 @@ def wait_until(condition: Callable[[], Any], timeout: float, message: str = '',
             detail = message() if callable(message) else message
             pytest.fail(f'timed out after {timeout} s waiting for {detail or condition}')
         time.sleep(period)
+
+
+@pytest.fixture
+def rng(request: pytest.FixtureRequest) -> np.random.Generator:
+    """Return a generator seeded from the test's node id (same samples in any order or subset)."""
+    return np.random.default_rng(zlib.crc32(request.node.nodeid.encode()))
 
 
 @pytest.fixture

@@ -337,8 +337,11 @@ def test_interpolated_maximum_lift_to_drag_at_the_table_condition(model):
     """
     Between grid points the smooth interpolation peaks above the best grid value (1.459 at 25 deg).
 
-    Ours: (L/D)max = 1.516 at alpha = 20.6 deg. Checked here through invariants: a stationary
-    maximum, above every grid value and a dense scan, in (15, 25) deg, not unphysically high.
+    Checked through invariants (a stationary maximum, above every grid value and a dense scan,
+    in (15, 25) deg, not unphysically high) and against three independent interpolants of the
+    printed beta = 0 columns (scipy's not-a-knot cubic spline, PCHIP, Akima): the maximum lies
+    within their spread, widened by 0.3 % and 0.3 deg (what a cubic interpolant of this grid can
+    claim; a wrong axis, sign or scale of C_X or C_Z moves it by far more).
     """
     ld_max, alpha_star = model.max_lift_to_drag(**REF)
     assert 1.459 < ld_max < 1.6
@@ -349,8 +352,19 @@ def test_interpolated_maximum_lift_to_drag_at_the_table_condition(model):
     slope = (model.lift_to_drag(alpha_star + h, **REF)
              - model.lift_to_drag(alpha_star - h, **REF)) / (2 * h)
     assert abs(slope) < 1e-6
-    assert ld_max == pytest.approx(1.516, abs=2e-3)
-    assert math.degrees(alpha_star) == pytest.approx(20.6, abs=0.2)
+    from scipy.interpolate import Akima1DInterpolator, CubicSpline, PchipInterpolator
+    printed = printed_table()
+    grid = np.radians(PRINTED_ALPHA)
+    dense = np.radians(np.linspace(0.0, 45.0, 4501))
+    maxima, arguments = [], []
+    for kind in (CubicSpline, PchipInterpolator, Akima1DInterpolator):
+        cx, cz = kind(grid, printed[:, 0, 0])(dense), kind(grid, printed[:, 0, 2])(dense)
+        ratio = ((-cz * np.cos(dense) + cx * np.sin(dense))
+                 / (-cx * np.cos(dense) - cz * np.sin(dense)))
+        maxima.append(ratio.max())
+        arguments.append(math.degrees(dense[np.argmax(ratio)]))
+    assert min(maxima) * 0.997 < ld_max < max(maxima) * 1.003
+    assert min(arguments) - 0.3 < math.degrees(alpha_star) < max(arguments) + 0.3
 
 
 # -- Kn / Mach correction ------------------------------------------------------------------------

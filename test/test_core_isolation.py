@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The core never imports ROS: import every core module with the ROS modules blocked."""
 
+from pathlib import Path
 import pkgutil
 import subprocess
 import sys
@@ -38,7 +39,16 @@ def test_every_core_module_imports_without_ros():
                             capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     assert int(result.stdout.strip().splitlines()[-1]) == expected
-    assert expected >= 5
+    # The walk reaches every module file of the core, subpackages included (a walk that stopped
+    # at the top level would leave the models, equations and planner unchecked).
+    root = Path(aeroassist_ros.core.__file__).parent
+    files = {'.'.join(('aeroassist_ros.core', *p.relative_to(root).with_suffix('').parts))
+             for p in root.rglob('*.py') if p.name != '__init__.py'}
+    files |= {'.'.join(('aeroassist_ros.core', *p.parent.relative_to(root).parts))
+              for p in root.rglob('__init__.py') if p.parent != root}
+    assert expected == len(files)
+    assert {'aeroassist_ros.core.aero.rarefied', 'aeroassist_ros.core.eom.point_mass',
+            'aeroassist_ros.core.planner.plane_change'} <= files
 
 
 def test_probe_detects_a_ros_import():

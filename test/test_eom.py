@@ -26,8 +26,6 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-RNG = np.random.default_rng(7)
-
 
 class ExponentialAtmosphere:
     """Isothermal exponential atmosphere (test model): rho = rho0 exp(-h / H)."""
@@ -93,21 +91,21 @@ def rigid_body_model(atmosphere=ATMOSPHERE, earth=fr.DEFAULT_EARTH):
     return RigidBodyModel(MASS, PROPULSION, AERO if atmosphere else None, atmosphere, earth)
 
 
-def sample_point_mass():
-    x = point_mass_state(RNG.uniform(60e3, 120e3), RNG.uniform(-1.0, 1.0),
-                         RNG.uniform(-3.0, 3.0), RNG.uniform(6e3, 8e3), RNG.uniform(-0.1, 0.1),
-                         RNG.uniform(-3.0, 3.0), RNG.uniform(5e3, 8.5e3))
-    u = np.array([RNG.uniform(-0.6, 0.6), RNG.uniform(-2.0, 2.0), RNG.uniform(0.0, 89e3)])
+def sample_point_mass(rng):
+    x = point_mass_state(rng.uniform(60e3, 120e3), rng.uniform(-1.0, 1.0),
+                         rng.uniform(-3.0, 3.0), rng.uniform(6e3, 8e3), rng.uniform(-0.1, 0.1),
+                         rng.uniform(-3.0, 3.0), rng.uniform(5e3, 8.5e3))
+    u = np.array([rng.uniform(-0.6, 0.6), rng.uniform(-2.0, 2.0), rng.uniform(0.0, 89e3)])
     return x, u
 
 
-def sample_rigid_body():
+def sample_rigid_body(rng):
     x = rigid_body_state_from_flight(
-        RNG.uniform(60e3, 120e3), RNG.uniform(-1.0, 1.0), RNG.uniform(-3.0, 3.0),
-        RNG.uniform(6e3, 8e3), RNG.uniform(-0.1, 0.1), RNG.uniform(-3.0, 3.0),
-        RNG.uniform(-0.6, 0.6), RNG.uniform(-0.2, 0.2), RNG.uniform(-2.0, 2.0),
-        RNG.uniform(5e3, 8.5e3), RNG.normal(size=3) * 0.05)
-    u = np.array([RNG.uniform(0.0, 89e3), *RNG.uniform(-0.3, 0.3, size=3)])
+        rng.uniform(60e3, 120e3), rng.uniform(-1.0, 1.0), rng.uniform(-3.0, 3.0),
+        rng.uniform(6e3, 8e3), rng.uniform(-0.1, 0.1), rng.uniform(-3.0, 3.0),
+        rng.uniform(-0.6, 0.6), rng.uniform(-0.2, 0.2), rng.uniform(-2.0, 2.0),
+        rng.uniform(5e3, 8.5e3), rng.normal(size=3) * 0.05)
+    u = np.array([rng.uniform(0.0, 89e3), *rng.uniform(-0.3, 0.3, size=3)])
     return x, u
 
 
@@ -120,12 +118,12 @@ def test_models_satisfy_the_protocols():
 
 @pytest.mark.parametrize('atmosphere', [ATMOSPHERE, None], ids=['air', 'vacuum'])
 @pytest.mark.parametrize('kind', ['point_mass', 'rigid_body'])
-def test_casadi_and_numpy_rhs_agree(kind, atmosphere):
+def test_casadi_and_numpy_rhs_agree(kind, atmosphere, rng):
     model = point_mass_model(atmosphere) if kind == 'point_mass' else rigid_body_model(atmosphere)
     sample = sample_point_mass if kind == 'point_mass' else sample_rigid_body
     f = model.rhs_function()
     for _ in range(10):
-        x, u = sample()
+        x, u = sample(rng)
         numeric = model.rhs(x, u)
         symbolic = f(x, u).full().ravel()
         scale = np.maximum(np.abs(numeric), 1e-300)
@@ -136,12 +134,12 @@ def test_casadi_and_numpy_rhs_agree(kind, atmosphere):
 
 
 @pytest.mark.parametrize('kind', ['point_mass', 'rigid_body'])
-def test_casadi_jacobians_match_finite_differences(kind):
+def test_casadi_jacobians_match_finite_differences(kind, rng):
     model = point_mass_model() if kind == 'point_mass' else rigid_body_model()
     sample = sample_point_mass if kind == 'point_mass' else sample_rigid_body
     jac = model.jacobian_function()
     for _ in range(3):
-        x, u = sample()
+        x, u = sample(rng)
         _, a_exact, b_exact = (m.full() for m in jac(x, u))
         for arg, exact, size in ((0, a_exact, model.nx), (1, b_exact, model.nu)):
             fd = np.zeros_like(exact)
@@ -160,11 +158,11 @@ def test_casadi_jacobians_match_finite_differences(kind):
             assert np.max(err) < 1e-5, (arg, np.unravel_index(np.argmax(err), err.shape))
 
 
-def test_free_functions_match_the_model_methods():
-    x, u = sample_point_mass()
+def test_free_functions_match_the_model_methods(rng):
+    x, u = sample_point_mass(rng)
     np.testing.assert_array_equal(point_mass_rhs(x, u, PROPULSION, AERO, ATMOSPHERE),
                                   point_mass_model().rhs(x, u))
-    x, u = sample_rigid_body()
+    x, u = sample_rigid_body(rng)
     np.testing.assert_array_equal(rigid_body_rhs(x, u, MASS, PROPULSION, AERO, ATMOSPHERE),
                                   rigid_body_model().rhs(x, u))
 
@@ -259,9 +257,9 @@ def test_state_checks_name_the_problem():
 
 # -- rigid-body equations ----------------------------------------------------------------------
 
-def test_paper_state_round_trip():
+def test_paper_state_round_trip(rng):
     for _ in range(10):
-        x, _ = sample_rigid_body()
+        x, _ = sample_rigid_body(rng)
         paper = paper_state_from_rigid_body(x)
         x2 = rigid_body_state_from_paper(paper)
         np.testing.assert_allclose(x2[:3], x[:3], rtol=0, atol=1e-12 * 7e6)
@@ -301,13 +299,13 @@ def test_state_from_flight_gives_back_the_flight_variables():
                                                             8000.0), rtol=1e-12, atol=1e-12)
 
 
-def test_rigid_body_and_point_mass_have_the_same_cg_acceleration():
+def test_rigid_body_and_point_mass_have_the_same_cg_acceleration(rng):
     """With beta = 0, no deflections and the attitude of (alpha, sigma), the c.g. rates agree."""
     aero = FlatPlateAerodynamics(c_yb=0.0)
     pm = PointMassModel(PROPULSION, aero, ATMOSPHERE)
     rb = RigidBodyModel(MASS, PROPULSION, aero, ATMOSPHERE)
     for _ in range(5):
-        x_pm, u_pm = sample_point_mass()
+        x_pm, u_pm = sample_point_mass(rng)
         x6 = rigid_body_state_from_flight(x_pm[5] - 6371e3, x_pm[3], x_pm[4], x_pm[0], x_pm[1],
                                           x_pm[2], u_pm[0], 0.0, u_pm[1], x_pm[6])
         d6 = rb.rhs(x6, [u_pm[2], 0.0, 0.0, 0.0])
@@ -343,13 +341,13 @@ def test_eulers_equations_signs_and_gyroscopic_terms():
                                 (ix - iy) * 0.02 / iz], rtol=1e-14)
 
 
-def test_torque_free_invariants_have_zero_rate():
+def test_torque_free_invariants_have_zero_rate(rng):
     """The rates of rotational energy and inertial angular momentum vanish without torque."""
     model = rigid_body_model(None)
     inertia = np.diag([MASS.inertia_xx_kg_m2, MASS.inertia_yy_kg_m2, MASS.inertia_zz_kg_m2])
     for _ in range(5):
-        x, _ = sample_rigid_body()
-        x[10:13] = RNG.normal(size=3)
+        x, _ = sample_rigid_body(rng)
+        x[10:13] = rng.normal(size=3)
         d = model.rhs(x, [0.0] * 4)
         omega, omega_dot = x[10:13], d[10:13]
         assert abs(omega @ inertia @ omega_dot) < 1e-12 * (omega @ inertia @ omega)
@@ -369,8 +367,8 @@ def test_vacuum_thrust_accelerates_along_body_x():
     assert d[13] == pytest.approx(-60e3 / (400.0 * 9.80665), rel=1e-15)
 
 
-def test_quaternion_normalization_gain_is_a_setting():
-    x, u = sample_rigid_body()
+def test_quaternion_normalization_gain_is_a_setting(rng):
+    x, u = sample_rigid_body(rng)
     x[6:10] *= 1.01
     gain_off = RigidBodyModel(MASS, PROPULSION, AERO, ATMOSPHERE,
                               settings=RigidBodySettings(quaternion_normalization_gain_1_s=0.0))
@@ -381,9 +379,9 @@ def test_quaternion_normalization_gain_is_a_setting():
 
 
 @pytest.mark.parametrize('kind', ['point_mass', 'rigid_body'])
-def test_buffered_evaluators_match_the_functions(kind):
+def test_buffered_evaluators_match_the_functions(kind, rng):
     model = point_mass_model() if kind == 'point_mass' else rigid_body_model()
-    x, u = sample_point_mass() if kind == 'point_mass' else sample_rigid_body()
+    x, u = sample_point_mass(rng) if kind == 'point_mass' else sample_rigid_body(rng)
     np.testing.assert_array_equal(model.rhs_evaluator()(x, u), model.rhs_function()(x, u)
                                   .full().ravel())
     xdot, a, b = model.jacobian_evaluator()(x, u)
@@ -396,11 +394,23 @@ def test_buffered_evaluators_match_the_functions(kind):
     np.testing.assert_array_equal(first, model.rhs_evaluator()(x, u))   # results not aliased
 
 
-def test_symbolic_rhs_builds_sx_functions_with_jacobians():
+def test_symbolic_rhs_builds_sx_functions_with_jacobians(rng):
     model = rigid_body_model()
     f = model.rhs_function()
     assert isinstance(f, ca.Function) and f.n_in() == 2 and f.size1_out(0) == 14
     assert f.is_a('SXFunction')
     assert model.rhs_function() is f                   # cached
-    jac = f.jacobian()
-    assert jac.n_out() >= 1
+    # CasADi's own Jacobian of the SX function is the derivative of the function's values.
+    x, u = sample_rigid_body(rng)
+    d_dx, d_du = (m.full() for m in f.jacobian()(x, u, f(x, u)))
+    for exact, base, other in ((d_dx, x, u), (d_du, u, x)):
+        steps = 1e-6 * np.maximum(np.abs(base), 1e-2)
+        columns = []
+        for j, step in enumerate(steps):
+            shift = np.eye(base.size)[j] * step
+            args = [(base + shift, other), (base - shift, other)]
+            if base is u:
+                args = [(other, base + shift), (other, base - shift)]
+            columns.append((f(*args[0]).full() - f(*args[1]).full()).ravel() / (2 * step))
+        scale = np.max(np.abs(exact), axis=0, keepdims=True) + 1e-12
+        assert np.max(np.abs(np.column_stack(columns) - exact) / scale) < 1e-5

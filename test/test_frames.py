@@ -11,14 +11,13 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-RNG = np.random.default_rng(20260101)
 EARTH = fr.Earth()
 ROUND_TRIP = 1e-12
 
 
-def _random_euler(n=20):
-    return [(RNG.uniform(-math.pi, math.pi), RNG.uniform(-1.5, 1.5),
-             RNG.uniform(-math.pi, math.pi)) for _ in range(n)]
+def _random_euler(rng, n=20):
+    return [(rng.uniform(-math.pi, math.pi), rng.uniform(-1.5, 1.5),
+             rng.uniform(-math.pi, math.pi)) for _ in range(n)]
 
 
 def _close(a, b, tol=ROUND_TRIP, scale=1.0):
@@ -59,12 +58,12 @@ def test_ecef_axes_after_a_quarter_sidereal_day():
     _close(fr.dcm_EI(quarter) @ fr.dcm_IE(quarter), np.eye(3))
 
 
-def test_eci_ecef_round_trip_position_and_velocity():
+def test_eci_ecef_round_trip_position_and_velocity(rng):
     earth = fr.Earth(greenwich_angle_at_epoch_rad=0.7)
     for _ in range(20):
-        r_i = RNG.normal(size=3) * 7e6
-        v_i = RNG.normal(size=3) * 7e3
-        t = RNG.uniform(-1e5, 1e5)
+        r_i = rng.normal(size=3) * 7e6
+        v_i = rng.normal(size=3) * 7e3
+        t = rng.uniform(-1e5, 1e5)
         r_e = fr.position_eci_to_ecef(r_i, t, earth)
         v_e = fr.velocity_eci_to_ecef(r_i, v_i, t, earth)
         _close(fr.position_ecef_to_eci(r_e, t, earth), r_i, scale=7e6)
@@ -81,10 +80,10 @@ def test_earth_fixed_point_has_zero_ecef_velocity():
 
 # -- position on the sphere and NED ------------------------------------------------------------
 
-def test_geodetic_round_trip():
+def test_geodetic_round_trip(rng):
     for _ in range(20):
-        lat, lon = RNG.uniform(-1.5, 1.5), RNG.uniform(-math.pi, math.pi)
-        alt = RNG.uniform(0.0, 1e6)
+        lat, lon = rng.uniform(-1.5, 1.5), rng.uniform(-math.pi, math.pi)
+        alt = rng.uniform(0.0, 1e6)
         r_e = fr.geodetic_to_ecef(lat, lon, alt)
         lat2, lon2, alt2 = fr.ecef_to_geodetic(r_e)
         _close([lat2, lon2], [lat, lon])
@@ -107,8 +106,8 @@ def test_ned_axes_point_north_east_down():
 
 # -- Euler angles and quaternions --------------------------------------------------------------
 
-def test_euler_dcm_quaternion_round_trips():
-    for roll, pitch, yaw in _random_euler():
+def test_euler_dcm_quaternion_round_trips(rng):
+    for roll, pitch, yaw in _random_euler(rng):
         dcm = fr.dcm_BN_from_euler(roll, pitch, yaw)
         _close(dcm @ dcm.T, np.eye(3))
         _close(fr.euler_from_dcm_BN(dcm), [roll, pitch, yaw])
@@ -176,11 +175,11 @@ def test_quaternion_normalization_term_pulls_back_to_unit_norm():
 
 # -- velocity and wind angles ------------------------------------------------------------------
 
-def test_velocity_and_flight_angle_round_trips():
+def test_velocity_and_flight_angle_round_trips(rng):
     for _ in range(20):
-        speed = RNG.uniform(10.0, 8e3)
-        gamma, heading = RNG.uniform(-1.4, 1.4), RNG.uniform(-math.pi, math.pi)
-        alpha, beta, bank = RNG.uniform(-1.0, 1.0), RNG.uniform(-0.5, 0.5), RNG.uniform(-3, 3)
+        speed = rng.uniform(10.0, 8e3)
+        gamma, heading = rng.uniform(-1.4, 1.4), rng.uniform(-math.pi, math.pi)
+        alpha, beta, bank = rng.uniform(-1.0, 1.0), rng.uniform(-0.5, 0.5), rng.uniform(-3, 3)
         v_n = fr.velocity_ned(speed, gamma, heading)
         _close(fr.speed_and_path_angles(v_n), [speed, gamma, heading], scale=speed)
         v_b = fr.velocity_body(speed, alpha, beta)
@@ -275,11 +274,11 @@ def test_orbital_elements_round_trip(ecc, incl, kind):
     assert el.inclination_rad == pytest.approx(incl, abs=1e-12)
 
 
-def test_inclination_identities():
+def test_inclination_identities(rng):
     """Relative inclination of a point at latitude N heading psi_v: cos i = cos N cos psi_v."""
     for _ in range(10):
-        lat, lon = RNG.uniform(-1.2, 1.2), RNG.uniform(-3.0, 3.0)
-        heading = RNG.uniform(-math.pi, math.pi)
+        lat, lon = rng.uniform(-1.2, 1.2), rng.uniform(-3.0, 3.0)
+        heading = rng.uniform(-math.pi, math.pi)
         r_e = fr.geodetic_to_ecef(lat, lon, 1e5)
         v_e = fr.dcm_NE(lat, lon).T @ fr.velocity_ned(7e3, 0.0, heading)
         assert fr.inclination(r_e, v_e) == pytest.approx(

@@ -571,14 +571,13 @@ def _stub_launch(monkeypatch):
 
 def test_the_launch_file_starts_the_graph_with_the_recorder(monkeypatch):
     import importlib.util
-    from ament_index_python.packages import get_package_share_directory
     _stub_launch(monkeypatch)
     monkeypatch.delenv('FASTDDS_DEFAULT_PROFILES_FILE', raising=False)
     monkeypatch.delenv('FASTRTPS_DEFAULT_PROFILES_FILE', raising=False)
     share = str(ROOT)  # the source tree has the layout of share/aeroassist_ros
+    looked_up = []
     monkeypatch.setattr('ament_index_python.packages.get_package_share_directory',
-                        lambda package: share)
-    assert get_package_share_directory is not None
+                        lambda package: looked_up.append(package) or share)
     spec = importlib.util.spec_from_file_location('aeroassist_launch',
                                                   ROOT / 'launch' / 'aeroassist.launch.py')
     module = importlib.util.module_from_spec(spec)
@@ -596,6 +595,8 @@ def test_the_launch_file_starts_the_graph_with_the_recorder(monkeypatch):
         'scenario': 'case1', 'overrides': 'inverse.duration_s=20', 'bag': 'b',
         'real_time_factor': '2'})
     nodes = opaque.kwargs['function'](context)
+    # Every installed file is found through the ament index, under this package's name.
+    assert looked_up and set(looked_up) == {'aeroassist_ros'}
     setup = (ROOT / 'setup.py').read_text()
     assert [n.kwargs['name'] for n in nodes] == list(contract.NODES)
     for node in nodes:

@@ -62,6 +62,35 @@ def test_controls_do_not_chatter_and_stay_in_limits(runs, name):
         assert limits[0] - 1e-12 <= low and high <= limits[1] + 1e-12
     assert 0.0 <= summary['control_extremes']['thrust'][0]
     assert summary['control_extremes']['thrust'][1] <= scenario.vehicle.propulsion.thrust_max_N
+    # The surfaces move no faster than their rate limits, and the paper's maneuvers need no
+    # saturated surface at all (the counts are what the engine reports, step by step).
+    dt = histories['t'][1] - histories['t'][0]
+    for control in ('elevator', 'aileron', 'rudder'):
+        rate = np.max(np.abs(np.diff(histories[f'control/{control}']))) / dt
+        assert rate <= getattr(surfaces, control).max_rate_rad_s * (1 + 1e-9), (name, control)
+    assert not {'elevator', 'aileron', 'rudder'} & set(summary['saturated_steps']), name
+
+
+def test_saturated_surfaces_are_counted_and_held_at_their_limits():
+    """A slow rudder and a short elevator throw must saturate: counted, limits never passed."""
+    rudder_rate_deg_s, elevator_max_deg = 0.02, 1.0
+    scenario = load_scenario('case3_nominal', {
+        'inverse.duration_s': 10.0,
+        'vehicle_overrides.control_surfaces.rudder.max_rate_deg_s': rudder_rate_deg_s,
+        'vehicle_overrides.control_surfaces.elevator.max_deflection_deg': elevator_max_deg})
+    histories, summary = run_inverse_scenario(scenario)
+    dt = histories['t'][1] - histories['t'][0]
+    rudder, elevator = histories['control/rudder'], histories['control/elevator']
+    rudder_rate = np.abs(np.diff(rudder)) / dt
+    assert np.max(rudder_rate) <= math.radians(rudder_rate_deg_s) * (1 + 1e-9)
+    at_rate_limit = int(np.sum(rudder_rate > math.radians(rudder_rate_deg_s) * (1 - 1e-6)))
+    assert np.max(elevator) <= math.radians(elevator_max_deg) + 1e-12
+    at_position_limit = int(np.sum(elevator > math.radians(elevator_max_deg) - 1e-9))
+    counts = summary['saturated_steps']
+    assert counts.get('rudder', 0) >= 10 and counts.get('elevator', 0) >= 10, counts
+    # Each count is a number of steps that sat on a limit (rate or position), not more.
+    assert counts['rudder'] <= at_rate_limit + 1
+    assert counts['elevator'] <= at_position_limit + 1
 
 
 def test_case1_on_off_and_continuous_thrust_use_the_same_propellant(runs):

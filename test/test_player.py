@@ -9,6 +9,7 @@ All nodes are real processes: the demo talker, the recorder, the player.
 from aeroassist_ros.analysis.reader import BagReader
 from aeroassist_ros.ros.demo import TALKER_TOPICS
 from aeroassist_ros.ros.player import playback_offsets_s, PlayerConfig
+import numpy as np
 import pytest
 
 pytestmark = pytest.mark.ros
@@ -53,11 +54,10 @@ def test_record_play_record_gives_the_same_contents(node_processes, tmp_path):
         durability = {p['durability'] for p in info_b[topic].offered_qos_profiles}
         assert durability == {'transient_local' if TALKER_TOPICS[topic][1] else 'volatile'}
         assert {p['reliability'] for p in info_b[topic].offered_qos_profiles} == {'reliable'}
-    # Original timing: the player never runs ahead of the recorded offsets (rate 1), so the
-    # replayed /chatter spans at least the original span, less the delivery jitter.
-    span_a = times_a['/chatter'][-1] - times_a['/chatter'][0]
-    span_b = times_b['/chatter'][-1] - times_b['/chatter'][0]
-    assert span_a > 0.4e9 and span_b >= span_a - 100e6
+    # Every message once, nothing reordered within a topic (the timing itself is checked on a
+    # virtual clock below: wall-clock spans of real processes depend on the machine's load).
+    assert sum(len(v) for v in data_b.values()) == 502
+    assert all(times_b[t] == sorted(times_b[t]) for t in topics)
 
 
 def test_player_publishes_clock_from_bag_time_and_plays_faster(node_processes, tmp_path):
@@ -74,9 +74,113 @@ def test_player_publishes_clock_from_bag_time_and_plays_faster(node_processes, t
                  for m in reader.messages(['/clock'])]
     start = min(t[0] for t in times_a.values())
     end = max(t[-1] for t in times_a.values())
-    # Bag time, non-decreasing, within the bag, about 50 ticks per bag second (~0.6 s of bag).
+    # Bag time, non-decreasing, within the bag, never more often than 50 ticks per bag second
+    # (how many of them a loaded machine gets out is checked on a virtual clock below).
     assert clock == sorted(clock) and start <= clock[0] and clock[-1] <= end
-    assert 10 <= len(clock) <= 60
+    assert 1 <= len(clock) <= (end - start) / 20e6 + 2
+
+
+class _VirtualTime:
+    """
+    time.monotonic / time.sleep of a virtual clock: sleeping advances it, nothing waits.
+
+    A sleep lasts at least 1 ns, as a real one does (a zero sleep would otherwise spin).
+    """
+
+    def __init__(self):
+        self.now = 0.0
+
+    def monotonic(self):
+        return self.now
+
+    def sleep(self, seconds):
+        assert seconds >= 0.0
+        self.now += max(seconds, 1e-9)
+
+
+class _FakePublisher:
+    def __init__(self, topic, sink):
+        self.topic_name, self.sink = topic, sink
+
+
+class _FakeNode:
+    def __init__(self):
+        self.sink = []
+
+    def create_publisher(self, kind, topic, qos):
+        return _FakePublisher(topic, self.sink)
+
+    def destroy_publisher(self, publisher):
+        pass
+
+
+def _write_bag(path, messages):
+    """Write a bag of (topic, type, bytes, log time [ns]) in the given (any) order."""
+    from aeroassist_ros.ros.recorder import BagWriter
+    with BagWriter(path) as writer:
+        channels = {}
+        for topic, type_name, data, t_ns in messages:
+            if topic not in channels:
+                channels[topic] = writer.add_topic(topic, type_name, [
+                    {'reliability': 'reliable', 'durability': 'volatile'}])
+            writer.write(channels[topic], data, t_ns, t_ns)
+
+
+@pytest.mark.parametrize('rate', [1.0, 2.5, 0.0])
+def test_player_order_content_and_schedule_on_a_virtual_clock(monkeypatch, tmp_path, rate, rng):
+    """
+    Messages leave in log-time order with their bytes, each at its offset / rate.
+
+    The player's clock is replaced by a virtual one (sleep advances it), so the schedule is
+    exact: the n-th message is published at start + (t_n - t_0) / rate, the generated /clock
+    ticks every 1/clock_rate_hz of bag time, never ahead of the message it precedes.
+    """
+    from rclpy.serialization import serialize_message
+    from std_msgs.msg import String
+    from aeroassist_ros.ros import player as player_module
+    from aeroassist_ros.ros import runtime
+    t0 = 1_700_000_000 * 10**9
+    stamps = sorted(int(t) for t in t0 + rng.uniform(0.0, 2e9, 60))
+    topics = [('/a', '/b')[int(k)] for k in rng.integers(0, 2, len(stamps))]
+    expected = [(topic, serialize_message(String(data=f'{topic} {k}')), t)
+                for k, (topic, t) in enumerate(zip(topics, stamps))]
+    shuffled = [expected[i] for i in rng.permutation(len(expected))]
+    _write_bag(tmp_path / 'bag', [(topic, 'std_msgs/msg/String', data, t)
+                                  for topic, data, t in shuffled])
+    clock = _VirtualTime()
+    monkeypatch.setattr(player_module, 'time', clock)
+    published, ticks, events = [], [], []
+    monkeypatch.setattr(runtime, 'publish_reliably', lambda publisher, data, timeout: (
+        published.append((publisher.topic_name, data, clock.now)), events.append('message')))
+    monkeypatch.setattr(player_module.Player, '_publish_clock', lambda self, t_ns: (
+        ticks.append((t_ns, clock.now)), events.append(t_ns)))
+    node = _FakeNode()
+    played = player_module.Player(node, tmp_path / 'bag',
+                                  PlayerConfig(rate=rate, clock_rate_hz=50.0))
+    start = clock.now
+    assert played.play() == len(expected)
+    played.close()
+    assert [(topic, data) for topic, data, _ in published] == [
+        (topic, data) for topic, data, _ in expected]
+    due = [start + ((t - stamps[0]) / 1e9 / rate if rate else 0.0) for t in stamps]
+    np.testing.assert_allclose([when for *_, when in published], due, rtol=0, atol=1e-6)
+    values = [t for t, _ in ticks]
+    assert values == sorted(values) and stamps[0] <= values[0] and values[-1] <= stamps[-1]
+    # A tick never announces a bag time later than the next message to be published.
+    next_message = iter(stamps)
+    pending = next(next_message)
+    for event in events:
+        if event == 'message':
+            pending = next(next_message, None)
+        else:
+            assert pending is not None and event <= pending
+    if rate:
+        # Every 20 ms of bag time gets its tick: about 50 per bag second, none skipped.
+        assert np.max(np.diff(values)) <= 20e6 + 1e3
+        assert abs(len(ticks) - (stamps[-1] - stamps[0]) / 20e6) <= 2
+    else:
+        # As fast as possible: one tick per message that starts a new 20 ms of bag time.
+        assert len(ticks) <= len(stamps)
 
 
 def test_playback_offsets_and_config():

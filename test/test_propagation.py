@@ -363,7 +363,6 @@ def test_rk4_step_function_converges_at_fourth_order_and_has_jacobians():
     ratio = np.max(errors[0]) / np.max(errors[1])
     assert 12.0 < ratio < 20.0                      # 2^4 = 16
     step = discrete_step_function(model, 0.5)
-    assert step.jacobian().n_in() >= 2
     x_sym, u_sym = ca.SX.sym('x', 7), ca.SX.sym('u', 3)
     a_matrix = ca.Function('a', [x_sym, u_sym], [ca.jacobian(step(x_sym, u_sym), x_sym)])
     exact_a = a_matrix(x0, u).full()
@@ -375,6 +374,15 @@ def test_rk4_step_function_converges_at_fourth_order_and_has_jacobians():
     # Compare d(x_next_i)/d(x_j) scaled by x_j / x_next_i: round-off is then ~1e-10.
     scale_next = np.maximum(np.abs(step(x0, u).full().ravel()), 1.0)[:, None]
     assert np.max(np.abs(fd - exact_a) * scale_x[None, :] / scale_next) < 1e-7
+    # The step function's own Jacobian (as IPOPT's shooting constraints use it) in u as well.
+    exact_b = step.jacobian()(x0, u, step(x0, u))[1].full()
+    scale_u = np.maximum(np.abs(u), 1e-2)
+    h = 1e-6 * scale_u
+    fd_b = np.column_stack([(step(x0, u + h[j] * np.eye(3)[j]).full().ravel()
+                             - step(x0, u - h[j] * np.eye(3)[j]).full().ravel()) / (2 * h[j])
+                            for j in range(3)])
+    assert np.max(np.abs(fd_b - exact_b) * scale_u[None, :] / scale_next) < 1e-7
+    assert np.max(np.abs(exact_b[:, 2])) > 0.0      # thrust moves the state within the step
 
 
 # -- bad input ---------------------------------------------------------------------------------

@@ -9,8 +9,7 @@ from aeroassist_ros.core.params import ConfigError
 from aeroassist_ros.core.planner import (continuation, MultipleShooting, OcpSolver,
                                          RadauCollocation)
 from aeroassist_ros.core.planner import shuttle
-from aeroassist_ros.core.planner.shuttle import (BETTS_FINAL_LATITUDE_DEG, BETTS_FINAL_TIME_S,
-                                                 final_latitude_deg, ShuttleSettings)
+from aeroassist_ros.core.planner.shuttle import final_latitude_deg, ShuttleSettings
 import casadi as ca
 import numpy as np
 import pytest
@@ -22,6 +21,12 @@ TRANSCRIPTIONS = {
     'shooting': lambda: MultipleShooting(intervals=150, substeps=2, control='linear'),
 }
 BTU_FT2_S = shuttle.BTU_FT2_S_W_M2
+#: The published optimum, typed here from the book (not imported from the code it checks):
+#: J. T. Betts, Practical Methods for Optimal Control and Estimation Using Nonlinear
+#: Programming, 2nd ed., SIAM, 2010, section 6.1 (Examples 6.1 and 6.2: maximum crossrange,
+#: then with the heat rate <= 70 BTU/ft^2/s): final latitude [deg] and final time [s].
+BETTS_FINAL_LATITUDE_DEG = {'unconstrained': 34.1412, 'heat_limited': 30.6255}
+BETTS_FINAL_TIME_S = {'unconstrained': 2008.59, 'heat_limited': 2198.67}
 
 
 @functools.lru_cache(maxsize=None)
