@@ -6,7 +6,8 @@ The ``aeroassist`` command (DESIGN.md section 7).
 ``scenarios``, ``showcase``, ``run``, ``plan`` and, as they land, ``analyze``, ``compare`` and
 ``play``. Sub-commands that need ROS import it lazily, so ``aeroassist run --core-only`` and
 the analysis commands work on a machine without rclpy. Errors in the input (unknown scenario,
-bad ``--set``) print one line naming the problem and exit with status 2; a failed run exits 1.
+bad ``--set``, an output folder that cannot be created or written) print one line naming the
+problem and exit with status 2, before any work starts; a failed run exits 1.
 """
 
 from __future__ import annotations
@@ -103,7 +104,8 @@ def print_summary(summary: dict[str, Any], out: Path) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    out = Path(args.out)
+    from .core.resources import writable_directory
+    out = writable_directory(args.out)
     if args.vehicle:
         args.overrides = [f'vehicle={args.vehicle}', *args.overrides]
     if args.core_only:

@@ -415,6 +415,96 @@ def test_a_stuck_inverse_simulation_times_out_naming_it(tmp_path, private_domain
     assert summary['nodes']['dynamics']['level'] == 'ERROR'
 
 
+# -- faults injected into a node: executables that wrap the real ones --------------------------
+
+FAULT_STEP = 30
+_INJECTIONS = {
+    # The inverse simulation answers step FAULT_STEP with a NaN elevator (its own check is
+    # bypassed: the reply is re-encoded after compute), as a foreign or broken node would.
+    'nan_reply': ('inverse_simulation', """
+import numpy as np
+from aeroassist_ros.ros.inverse_node import InverseResponder
+_compute = InverseResponder.compute
+def compute(self, request, stamp_ns):
+    reply = _compute(self, request, stamp_ns)
+    if reply is not None and self.next_step - 1 == FAULT_STEP:
+        values = np.array([*self.u, self.last.thrust_command])
+        values[1] = np.nan
+        reply = self._controls.encode(stamp_ns, values)
+    return reply
+InverseResponder.compute = compute
+"""),
+    # The dynamics node publishes the state of step FAULT_STEP with an infinite component.
+    'inf_state': ('dynamics', """
+import numpy as np
+from aeroassist_ros.ros import convert
+_codec = convert.joint_state_codec
+def joint_state_codec(names):
+    codec = _codec(names)
+    if 'step' in names:
+        encode = codec.encode
+        def faulty(t_ns, values):
+            values = np.array(values, dtype=float)
+            if int(values[15]) == FAULT_STEP:
+                values[4] = np.inf
+            return encode(t_ns, values)
+        codec.encode = faulty
+    return codec
+convert.joint_state_codec = joint_state_codec
+"""),
+}
+
+
+def _executables(folder, fault):
+    """Write the four nodes' executables (``AEROASSIST_GRAPH_EXECUTABLES``), one with a fault."""
+    from aeroassist_ros.ros.graph import _MODULES
+    folder.mkdir()
+    faulty_node, patch = _INJECTIONS[fault]
+    for node, module in _MODULES.items():
+        body = f'FAULT_STEP = {FAULT_STEP}\n' + (patch if node == faulty_node else '')
+        script = folder / node
+        script.write_text(f'#!{sys.executable}\nimport sys\n{body}\n'
+                          f'import {module} as node\nsys.exit(node.main())\n')
+        script.chmod(0o755)
+    return str(folder)
+
+
+@pytest.mark.parametrize('fault, node, message', [
+    ('nan_reply', 'dynamics',
+     f'dynamics: ValueError: step {FAULT_STEP} (t = {FAULT_STEP / 10:.3f} s): controls: '
+     'JointState.position[1] (elevator) is nan: not a finite number'),
+    ('inf_state', 'inverse_simulation',
+     f'inverse_simulation: ValueError: step {FAULT_STEP} (t = {FAULT_STEP / 10:.3f} s): '
+     'state/vector: JointState.position[4] (v_y_E) is inf: not a finite number'),
+])
+def test_a_non_finite_value_on_the_wire_ends_the_run_naming_topic_step_and_field(
+        tmp_path, private_domain, fault, node, message):
+    env = dict(private_domain, AEROASSIST_GRAPH_EXECUTABLES=_executables(tmp_path / 'bin', fault))
+    launcher = _Launcher(tmp_path, env)
+    assert launcher.wait() == 1, launcher.output()
+    out = launcher.output()
+    assert message in out, out
+    assert f'the graph run failed: {node} exited with code 1' in out
+    assert 'is closed and readable' in out
+    assert 'Traceback' not in out
+    # Nothing recorded before the fault is lost: every state up to the faulty step, in order,
+    # and every reply before it, finite.
+    with BagReader(launcher.out / 'bag') as reader:
+        assert reader.complete
+        states = [(_stamp(m.message), np.array(m.message.position))
+                  for m in reader.messages(['/state/vector'])]
+        controls = [(_stamp(m.message), np.array(m.message.position))
+                    for m in reader.messages(['/controls'])]
+    assert [t for t, _ in states] == [k * DT_NS for k in range(FAULT_STEP + 1)]
+    assert all(np.all(np.isfinite(v)) for _, v in states[:FAULT_STEP])
+    assert [t for t, _ in controls][:FAULT_STEP] == [k * DT_NS for k in range(FAULT_STEP)]
+    assert all(np.all(np.isfinite(v)) for _, v in controls[:FAULT_STEP])
+    histories = read_histories(launcher.out / 'histories.npz')
+    assert np.all(np.isfinite(histories['state/x'])) and histories['t'].size >= FAULT_STEP - 1
+    summary = json.loads((launcher.out / 'summary.json').read_text())
+    assert summary['completed'] is False
+
+
 # -- parameters ---------------------------------------------------------------------------------
 
 def test_a_node_refuses_a_bad_parameter_at_start_and_on_a_later_set(node_processes, wait_for):

@@ -299,3 +299,47 @@ def test_sensitivity_command_on_a_reduced_grid(tmp_path, capsys):
     assert all(row['lands_in_target'] == 'True' for row in rows.values())
     assert (tmp_path / 'tornado.png').stat().st_size > 10_000
     assert 'emissivity' in (tmp_path / 'sensitivity.md').read_text()
+
+
+class _RestorationFails:
+    """IPOPT as it ends when its restoration phase fails: the start point, that status."""
+
+    def __init__(self, solver):
+        self.solver = solver
+
+    def __call__(self, **args):
+        x0 = np.asarray(args['x0'], dtype=float)
+        ng = self.solver.size1_out('g')
+        return {'x': x0, 'f': np.array(0.0), 'g': np.zeros(ng), 'lam_x': np.zeros_like(x0),
+                'lam_g': np.zeros(ng)}
+
+    def stats(self):
+        return {'return_status': 'Restoration_Failed', 'iter_count': 7}
+
+
+def test_an_ipopt_restoration_failure_is_reported_with_its_status(monkeypatch, tmp_path,
+                                                                     capsys):
+    from aeroassist_ros.core.planner.solve import OcpSolver, PlannerError
+    built = OcpSolver.__init__
+
+    def failing(self, *args, **kwargs):
+        built(self, *args, **kwargs)
+        self._solver = _RestorationFails(self._solver)
+    monkeypatch.setattr(OcpSolver, '__init__', failing)
+    config = PlaneChangeConfig().with_overrides(TEST_SETTINGS)
+    with pytest.raises(PlannerError) as info:
+        PlaneChangePlanner(config).solve(5.0)
+    assert info.value.status == 'Restoration_Failed'
+    assert 'Restoration_Failed after 7 iterations' in str(info.value)
+    # The command line: exit 3 (no feasible plan), one line naming the status, no files.
+    parser = argparse.ArgumentParser()
+    plan_command.add_parser(parser.add_subparsers(dest='command'))
+    settings = [f'{key}={value}' for key, value in TEST_SETTINGS.items()]
+    args = parser.parse_args(['plan', '--delta-i-deg', '5', '--out', str(tmp_path / 'plan'),
+                              *[a for s in settings for a in ('--set', s)]])
+    assert plan_command.run(args) == 3
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith('aeroassist plan: '), captured.err
+    assert 'Restoration_Failed' in lines[0]
+    assert not any((tmp_path / 'plan').iterdir())

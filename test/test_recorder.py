@@ -9,7 +9,9 @@ process; the bag is then read back with ``mcap`` + ``mcap_ros2``, ``rosbags``, o
 reader and ``rclpy.serialization``, and compared with what was published.
 """
 
+import errno
 import json
+import os
 from pathlib import Path
 import signal
 import sys
@@ -261,6 +263,75 @@ def test_bag_writer_closes_the_bag_on_an_exception(tmp_path):
         assert reader.message_count == 3 and reader.duration == 3
     with pytest.raises(FileExistsError, match='already exists'):
         BagWriter(bag)
+
+
+class _SmallDisk:
+    """A raw file on a disk with ``room`` bytes left: partial writes, then ENOSPC."""
+
+    def __init__(self, raw, room):
+        self._raw, self.room = raw, room
+
+    def write(self, view):
+        if self.room <= 0:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        part = view[:self.room]
+        written = self._raw.write(part)
+        self.room -= written
+        return written
+
+    def __getattr__(self, name):
+        return getattr(self._raw, name)
+
+
+@pytest.mark.parametrize('room', [20_000, 'close'])
+def test_a_full_disk_stops_the_bag_and_keeps_what_was_written(tmp_path, monkeypatch, room):
+    """
+    A full disk part-way through a chunk (or in the closing writes) stops the bag cleanly.
+
+    One clear error, a bag cut back to its last whole record, every message of the chunks
+    written before readable, in order, with counts in metadata.yaml that match the file.
+    """
+    bag = tmp_path / 'full'
+    disks = []
+    opened = rec._UnbufferedFile.__init__
+
+    def small_disk(self, path):
+        opened(self, path)
+        self._raw = _SmallDisk(self._raw, 10**9 if room == 'close' else room)
+        disks.append(self._raw)
+    monkeypatch.setattr(rec._UnbufferedFile, '__init__', small_disk)
+    writer = BagWriter(bag, rec.RecorderConfig(chunk_size_bytes=4096))
+    channel = writer.add_topic('/chatter', 'std_msgs/msg/String', [QoSProfile(depth=10)])
+    sent = [serialize_message(String(data=f'message {k:05d} ' + 'x' * 100)) for k in range(600)]
+    error = None
+    if room == 'close':
+        for k, data in enumerate(sent):
+            writer.write(channel, data, 1000 + k, 1000 + k, k)
+        disks[0].room = 3000  # the last chunk fits, the summary and footer do not
+        with pytest.raises(rec.BagWriteError) as caught:
+            writer.close()
+        error = caught.value
+    else:
+        with pytest.raises(rec.BagWriteError) as caught:
+            for k, data in enumerate(sent):
+                writer.write(channel, data, 1000 + k, 1000 + k, k)
+        error = caught.value
+        with pytest.raises(rec.BagWriteError):  # stopped: nothing more goes to the file
+            writer.write(channel, sent[0], 5000, 5000, 0)
+        writer.close()  # closes what there is; the refusal was already reported
+    assert error.errno == errno.ENOSPC
+    kept = writer.message_count
+    assert str(error.strerror) == (f'{writer.mcap_path}: No space left on device: recording '
+                                   f'stopped; the {kept} messages written before are readable '
+                                   f'({error.strerror.split("(")[-1]}')
+    assert (kept == len(sent)) if room == 'close' else (0 < kept < len(sent))
+    with BagReader(bag) as reader:
+        assert not reader.complete
+        got = [(m.data, m.log_time_ns) for m in reader.messages(decode=False)]
+    assert got == [(data, 1000 + k) for k, data in enumerate(sent[:kept])]
+    metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert metadata['message_count'] == kept
+    assert metadata['topics_with_message_count'][0]['message_count'] == kept
 
 
 def test_message_definition_is_laid_out_as_rosbag2_does():

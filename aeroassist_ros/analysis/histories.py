@@ -168,8 +168,15 @@ def read_graph_bag(bag: str | os.PathLike[str], namespace: str = '') -> GraphBag
     if steps == 0:
         raise ValueError(f'{bag}: no step was completed (a state answered on '
                          f'{topics["controls"]} and followed by the next state)')
-    taken = stamps[:steps]
     x_all = state.at(stamps[:steps + 1])
+    # A run ended by a non-finite state (a fault on the wire) ends with the last finite one.
+    while steps > 0 and not np.all(np.isfinite(x_all[steps, :14])):
+        steps -= 1
+    x_all = x_all[:steps + 1]
+    if steps == 0:
+        raise ValueError(f'{bag}: no step was completed (the first state after the initial '
+                         'one is not finite)')
+    taken = stamps[:steps]
     flight, controls = vectors['state/flight'], vectors['controls']
     commands = vectors['guidance/commands']
     out: dict[str, np.ndarray] = {'t': np.array(taken, dtype=float) / _NS_PER_S}

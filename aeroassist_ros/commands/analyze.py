@@ -59,6 +59,13 @@ def run(args: argparse.Namespace) -> int:
         print(f'aeroassist analyze: --formats {args.formats!r}: use png, svg and/or pdf',
               file=sys.stderr)
         return 2
+    from ..core.params import ConfigError
+    from ..core.resources import writable_directory
+    try:
+        writable_directory(args.out)
+    except ConfigError as error:
+        print(f'aeroassist analyze: {error}', file=sys.stderr)
+        return 2
     command = 'aeroassist analyze ' + ' '.join(str(p) for p in args.paths) + f' --out {args.out}'
     try:
         runs = [RunData.load(p, args.prefer) for path in args.paths for p in find_runs(path)]

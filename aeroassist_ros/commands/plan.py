@@ -87,7 +87,9 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
     ``lands_in_target_<vehicle>`` for every vehicle (empty fractions where no plan was found).
     """
     from ..analysis.figures import crossover, figure_sweep, save_figure
+    from ..core.params import ConfigError
     from ..core.planner.plane_change import PlaneChangePlanner
+    from ..core.resources import writable_directory
     try:
         values = [float(v) for v in str(args.sweep).split(',') if v.strip()]
     except ValueError:
@@ -98,7 +100,11 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
         print('aeroassist plan: --sweep: give at least two increasing angles', file=sys.stderr)
         return 2
     out = args.out if args.out is not None else Path('plan_sweep')
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        writable_directory(out)
+    except ConfigError as error:
+        print(f'aeroassist plan: {error}', file=sys.stderr)
+        return 2
     fractions: dict[str, np.ndarray] = {}
     landed: dict[str, list[bool]] = {}
     propulsive = np.full(len(values), np.nan)
@@ -144,6 +150,7 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
 def run(args: argparse.Namespace) -> int:
     """Plan, check, write ``summary.json`` and ``profiles.npz``, print a summary."""
     from ..core.params import ConfigError
+    from ..core.resources import writable_directory
     from ..core.planner.plane_change import (load_plane_change_config, PlaneChangePlanner,
                                              PlaneChangeUnreachable)
     from ..core.planner.solve import PlannerError
@@ -169,6 +176,11 @@ def run(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return 2
     out = args.out if args.out is not None else Path(f'plan_{args.delta_i_deg:g}deg')
+    try:
+        writable_directory(out)
+    except ConfigError as error:
+        print(f'aeroassist plan: {error}', file=sys.stderr)
+        return 2
     planner = PlaneChangePlanner(config, vehicles[0])
     try:
         result = planner.solve(config.delta_i_deg, validate=not args.no_check)

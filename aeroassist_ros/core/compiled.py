@@ -13,6 +13,12 @@ Cache folder: ``$AEROASSIST_CACHE_DIR`` or ``~/.cache/aeroassist_ros``. Set
 ``AEROASSIST_COMPILE=0`` to disable (the SX functions are used as they are). When no compiler
 is found or compiling fails, the SX function is used and a warning is issued once: compiling
 changes the speed, never the numbers (the tests compare both).
+
+Entries are published atomically: compiled into a temporary directory inside the cache folder,
+then renamed onto the entry's name (``os.replace``), so two processes compiling the same
+function at once both end with a whole library and a reader never sees a partial one. An entry
+the loader refuses (a file damaged by an interrupted copy or a full disk) is detected when it
+is loaded, removed and rebuilt once, with a warning naming it.
 """
 
 from __future__ import annotations
@@ -80,17 +86,29 @@ def compile_function(function: ca.Function) -> ca.Function:
     key = hashlib.sha256((function.serialize() + tag).encode())
     name = f'{function.name()}_{key.hexdigest()[:16]}'
     library = cache_dir() / f'{name}.so'
-    if not library.is_file():
+    for attempt in range(2):
+        if not library.is_file():
+            try:
+                _build(function, name, library, level)
+            except (OSError, subprocess.CalledProcessError, RuntimeError) as error:
+                if not _warned:
+                    warnings.warn(f'compiling {function.name()} failed ({error}); using the '
+                                  'interpreted CasADi function (slower, same numbers)',
+                                  RuntimeWarning, stacklevel=2)
+                    _warned = True
+                return function
         try:
-            _build(function, name, library, level)
-        except (OSError, subprocess.CalledProcessError, RuntimeError) as error:
-            if not _warned:
-                warnings.warn(f'compiling {function.name()} failed ({error}); using the '
-                              'interpreted CasADi function (slower, same numbers)',
-                              RuntimeWarning, stacklevel=2)
-                _warned = True
-            return function
-    return ca.external(function.name(), str(library))
+            return ca.external(function.name(), str(library))
+        except RuntimeError as error:
+            if attempt:
+                raise
+            # A damaged entry (left by an interrupted copy or a full disk, or written by a
+            # foreign tool): the loader refuses it. Rebuild it once, atomically as always.
+            warnings.warn(f'compile cache entry {library} is damaged (the loader refused '
+                          f'it: {type(error).__name__}); rebuilding it', RuntimeWarning,
+                          stacklevel=2)
+            library.unlink(missing_ok=True)
+    raise AssertionError('unreachable')  # pragma: no cover
 
 
 def _build(function: ca.Function, name: str, library: Path, level: str) -> None:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 import sys
+import tempfile
 
 PACKAGE = 'aeroassist_ros'
 _MARKER = 'vehicles'
@@ -51,3 +52,30 @@ def data_path(name: str) -> Path:
     if not path.is_file():
         raise FileNotFoundError(f'{PACKAGE} data file {name} missing at {path}')
     return path
+
+
+def writable_directory(path: str | os.PathLike[str], option: str = '--out') -> Path:
+    """
+    Create ``path`` (and its parents) if needed and check that files can be written in it.
+
+    Called before a run starts, so that an output folder that cannot be created or written is
+    refused in one line instead of failing after the work is done.
+
+    Raises
+    ------
+    ConfigError
+        Naming the option, the folder and the system's reason.
+
+    """
+    from .params import ConfigError
+    folder = Path(path)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        handle, probe = tempfile.mkstemp(prefix='.aeroassist-write-test-', dir=folder)
+        os.close(handle)
+        os.unlink(probe)
+    except OSError as error:
+        reason = error.strerror or type(error).__name__
+        raise ConfigError(f'{option} {folder}: cannot create or write the output folder '
+                          f'({reason})') from None
+    return folder

@@ -593,7 +593,10 @@ def vector_from_joint_state(msg: JointState, names: Sequence[str], topic: str) -
                          f'{list(names)}')
     values = np.array(msg.position, dtype=float)
     if values.size != len(names) or not np.all(np.isfinite(values)):
-        named_from_joint_state(msg)  # raises, naming the field and the entry
+        try:
+            named_from_joint_state(msg)  # raises, naming the field and the entry
+        except ValueError as error:
+            raise ValueError(f'{topic}: {error}') from None
         raise ValueError(f'{topic}: {values.size} values for {len(names)} names')
     return values
 

@@ -238,11 +238,17 @@ def _run(gn: GraphNode) -> int:
             timing.wait += tock - tick
             if replies is None:
                 break
-            _, reply = controls.values(replies['controls'], 'controls')
+            try:
+                _, reply = controls.values(replies['controls'], 'controls')
+            except ValueError as error:
+                raise ValueError(f'step {k} (t = {t:.3f} s): {error}') from None
             x = integrator.step(x, reply[:4], t, reply[4] if pulsed else 0.0)
             if not np.all(np.isfinite(x)):
-                raise FloatingPointError(f'step {k} (t = {t:.3f} s): the 6-DOF state is not '
-                                         'finite')
+                bad = int(np.flatnonzero(~np.isfinite(x))[0])
+                raise FloatingPointError(
+                    f'step {k + 1} (t = {t + dt:.3f} s): state/vector: the 6-DOF state '
+                    f'integrated from step {k} is not finite: position[{bad}] '
+                    f'({STATE_VECTOR_NAMES[bad]}) is {x[bad]!r}')
             timing.integrate += time.perf_counter() - tock
     except LockstepTimeout as error:
         raise LockstepTimeout(f'inverse_simulation did not answer in time: {error}') from None

@@ -170,7 +170,11 @@ class InverseResponder:
 
         The reply is stamped ``stamp_ns``, the request's stamp.
         """
-        _, values = self._states.values(request, 'state/vector')
+        try:
+            _, values = self._states.values(request, 'state/vector')
+        except ValueError as error:
+            step = int(round(stamp_ns / (self.dt * 1e9)))
+            raise ValueError(f'step {step} (t = {stamp_ns / 1e9:.3f} s): {error}') from None
         k = int(values[15])
         if k >= self.n_steps:
             self.done = True
@@ -208,7 +212,13 @@ class InverseResponder:
         for name in result.saturated:
             if name in self.saturation:
                 self.saturation[name] += 1
-        return self._controls.encode(stamp_ns, [*result.u, result.thrust_command])
+        reply = np.array([*result.u, result.thrust_command], dtype=float)
+        if not np.all(np.isfinite(reply)):
+            bad = int(np.flatnonzero(~np.isfinite(reply))[0])
+            raise FloatingPointError(
+                f'step {k} (t = {t:.3f} s): controls: the inverse simulation computed '
+                f'position[{bad}] ({self.control_names[bad]}) = {reply[bad]!r}; not published')
+        return self._controls.encode(stamp_ns, reply)
 
     def speculate(self) -> None:
         """Predict the next state and compute its step ahead (see the class notes)."""

@@ -28,6 +28,11 @@ exception; chunks go to the file as soon as they are complete, and at least ever
 ``flush_period_s`` the current chunk is finished and ``metadata.yaml`` rewritten, so after a
 SIGKILL every message older than that is in the file (read it with
 :class:`aeroassist_ros.analysis.reader.BagReader`, or :func:`repair_bag` to close a copy).
+
+A write the system refuses (a full disk, a quota, an I/O error) stops the bag: the file is cut
+back to the last whole record (so every chunk written before stays readable), nothing more is
+written to it, ``metadata.yaml`` gives the counts of what the file holds, and
+:class:`BagWriteError` says so in one line (the recorder then exits with status 1).
 """
 
 from __future__ import annotations
@@ -51,9 +56,9 @@ import yaml
 from .. import __version__
 from ..core.params import Config, param
 
-__all__ = ['RecorderConfig', 'BagWriter', 'Recorder', 'TopicRecord', 'message_definition',
-           'type_hash', 'qos_profile_dict', 'offered_qos_yaml', 'dump_yaml', 'repair_bag',
-           'main']
+__all__ = ['RecorderConfig', 'BagWriter', 'BagWriteError', 'Recorder', 'TopicRecord',
+           'message_definition', 'type_hash', 'qos_profile_dict', 'offered_qos_yaml', 'dump_yaml',
+           'repair_bag', 'main']
 
 #: rosbag2 metadata version written (rosbag2_storage BagMetadata, Jazzy to Rolling).
 METADATA_VERSION = 9
@@ -308,16 +313,28 @@ def offered_qos_yaml(profiles: Iterable[Any]) -> str:
 # -- the bag writer -------------------------------------------------------------------------------
 
 class _UnbufferedFile:
-    """Write-through file: every record the MCAP writer emits goes to the OS at once."""
+    """
+    Write-through file: every record the MCAP writer emits goes to the OS at once.
+
+    A write that fails part-way is undone (the file is truncated back to where it started), so
+    the file always ends on a whole record; :attr:`written` counts the bytes in the file.
+    """
 
     def __init__(self, path: Path) -> None:
         self._raw = open(path, 'xb', buffering=0)
+        self.written = 0
 
     def write(self, data: bytes) -> int:
         view = memoryview(data)
-        while view:
-            written = self._raw.write(view)
-            view = view[written:]
+        try:
+            while view:
+                written = self._raw.write(view)
+                view = view[written:]
+        except OSError:
+            self._raw.truncate(self.written)
+            self._raw.seek(self.written)
+            raise
+        self.written += len(data)
         return len(data)
 
     def tell(self) -> int:
@@ -343,6 +360,10 @@ class TopicRecord:
     offered_qos_profiles: list[dict[str, Any]]
     type_hash: str
     message_count: int = 0
+
+
+class BagWriteError(OSError):
+    """The system refused a write to the bag (full disk, quota, I/O error): the bag stopped."""
 
 
 _COMPRESSION = {'none': CompressionType.NONE, 'zstd': CompressionType.ZSTD,
@@ -383,6 +404,10 @@ class BagWriter:
         self.start_ns = NO_START_NS
         self.end_ns = 0
         self.closed = False
+        #: The refused write that stopped the bag (None while it is healthy).
+        self.failure: BagWriteError | None = None
+        # Counts of what is in the file (the messages of every chunk written so far).
+        self._durable: tuple[int, dict[str, int], int, int] = (0, {}, NO_START_NS, 0)
         self._file = _UnbufferedFile(self.mcap_path)
         self._writer = Writer(self._file,  # type: ignore[arg-type]
                               chunk_size=self.config.chunk_size_bytes,
@@ -425,15 +450,50 @@ class BagWriter:
 
     def write(self, channel_id: int, data: bytes, log_time_ns: int, publish_time_ns: int,
               sequence: int = 0) -> None:
-        """Append one serialized (CDR) message to a channel made by :meth:`add_topic`."""
-        self._writer.add_message(channel_id=channel_id, log_time=log_time_ns, data=data,
-                                 publish_time=publish_time_ns, sequence=sequence & 0xFFFFFFFF)
+        """
+        Append one serialized (CDR) message to a channel made by :meth:`add_topic`.
+
+        Raises
+        ------
+        BagWriteError
+            When the system refuses a write (see the module docstring); the bag is stopped.
+
+        """
+        if self.failure is not None:
+            raise self.failure
+        before = self._file.written
+        try:
+            self._writer.add_message(channel_id=channel_id, log_time=log_time_ns, data=data,
+                                     publish_time=publish_time_ns,
+                                     sequence=sequence & 0xFFFFFFFF)
+        except OSError as error:
+            raise self._fail(error) from None
         self._by_channel[channel_id].message_count += 1
         self.message_count += 1
         if log_time_ns < self.start_ns:
             self.start_ns = log_time_ns
         if log_time_ns > self.end_ns:
             self.end_ns = log_time_ns
+        if self._file.written != before:  # a chunk (with this message) reached the file
+            self._mark_durable()
+
+    def _mark_durable(self) -> None:
+        self._durable = (self.message_count,
+                         {name: t.message_count for name, t in self.topics.items()},
+                         self.start_ns, self.end_ns)
+
+    def _fail(self, error: OSError) -> BagWriteError:
+        """Stop the bag after a refused write; the counts fall back to what the file holds."""
+        count, per_topic, start, end = self._durable
+        lost = self.message_count - count
+        self.message_count, self.start_ns, self.end_ns = count, start, end
+        for name, topic in self.topics.items():
+            topic.message_count = per_topic.get(name, 0)
+        reason = error.strerror or str(error)
+        self.failure = BagWriteError(
+            error.errno, f'{self.mcap_path}: {reason}: recording stopped; the {count} messages '
+            f'written before are readable ({lost} not yet written are lost)')
+        return self.failure
 
     def maybe_flush(self) -> bool:
         """:meth:`flush` if ``flush_period_s`` passed since the last one; True if it did."""
@@ -444,8 +504,14 @@ class BagWriter:
 
     def flush(self) -> None:
         """Finish the current chunk (written to the file) and rewrite ``metadata.yaml``."""
-        self._writer.flush()
-        self.write_metadata_yaml()
+        if self.failure is not None:
+            raise self.failure
+        try:
+            self._writer.flush()
+            self._mark_durable()
+            self.write_metadata_yaml()
+        except OSError as error:
+            raise self._fail(error) from None
         self._last_flush = time.monotonic()
 
     # -- metadata ---------------------------------------------------------------------------------
@@ -483,24 +549,51 @@ class BagWriter:
         """(Re)write ``metadata.yaml`` atomically with the current counts."""
         text = dump_yaml({'rosbag2_bagfile_information': self.metadata()}) + '\n'
         temporary = self.bag_dir / '.metadata.yaml.tmp'
-        temporary.write_text(text, encoding='utf-8')
+        try:
+            temporary.write_text(text, encoding='utf-8')
+        except OSError:
+            temporary.unlink(missing_ok=True)  # the previous metadata.yaml stays whole
+            raise
         os.replace(temporary, self.bag_dir / 'metadata.yaml')
 
     # -- closing ----------------------------------------------------------------------------------
 
     def close(self) -> None:
-        """Write the final metadata record, the summary and footer, and ``metadata.yaml``."""
+        """
+        Write the final metadata record, the summary and footer, and ``metadata.yaml``.
+
+        A bag stopped by a refused write is closed as it stands (its file ends on the last
+        whole record, read as an interrupted bag), and the refusal is not raised again.
+
+        Raises
+        ------
+        BagWriteError
+            When the system refuses the closing writes themselves (the bag is then left as
+            described above).
+
+        """
         if self.closed:
             return
         self.closed = True
+        failed_before = self.failure is not None
         try:
-            self._writer.flush()
-            self._write_metadata_record()
-            self._writer.finish()
-            self._file.fsync()
+            if not failed_before:
+                self._writer.flush()
+                self._mark_durable()
+                self._write_metadata_record()
+                self._writer.finish()
+                self._file.fsync()
+        except OSError as error:
+            self._fail(error)
         finally:
             self._file.close()
-            self.write_metadata_yaml()
+            try:
+                self.write_metadata_yaml()
+            except OSError as error:
+                if self.failure is None:
+                    self._fail(error)
+        if self.failure is not None and not failed_before:
+            raise self.failure
 
     def __enter__(self) -> BagWriter:
         return self
@@ -779,6 +872,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     runtime.init(ros_args)
     writer: BagWriter | None = None
     recorder: Recorder | None = None
+    code = 1
     try:
         node = Node(args.node_name, start_parameter_services=False)
         config = runtime.declare_config(node, RecorderConfig)
@@ -787,19 +881,25 @@ def main(argv: Sequence[str] | None = None) -> int:
                             exclude=args.exclude or ['/parameter_events'])
         node.get_logger().info(f'writing {writer.mcap_path}')
         recorder.run(stop, max_messages=args.max_messages, max_duration_s=args.max_duration)
-        return 0
+        code = 0
+    except BagWriteError as error:
+        print(f'recorder: {error.strerror}', file=sys.stderr, flush=True)
     except Exception as error:  # noqa: BLE001 - reported, and the bag is still closed below
         print(f'recorder: {type(error).__name__}: {error}', file=sys.stderr)
-        return 1
     finally:
-        if recorder is not None:
-            recorder.close()
-        elif writer is not None:
-            writer.close()
+        try:
+            if recorder is not None:
+                recorder.close()
+            elif writer is not None:
+                writer.close()
+        except BagWriteError as error:
+            print(f'recorder: {error.strerror}', file=sys.stderr, flush=True)
+            code = 1
         if writer is not None:
             print(f'recorder: closed {writer.bag_dir} with {writer.message_count} messages on '
                   f'{len(writer.topics)} topics', file=sys.stderr, flush=True)
         runtime.shutdown()
+    return code
 
 
 if __name__ == '__main__':
