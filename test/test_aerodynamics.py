@@ -222,6 +222,30 @@ def test_bridge_limits_and_reference_weight():
     assert np.all(np.diff(weights) < 0) and weights[0] == 1.0
 
 
+@pytest.mark.parametrize('kn', [0.05, 0.3, 1.0, 3.0])
+def test_panel_model_at_intermediate_knudsen_follows_the_papers_bridge(model, kn):
+    """
+    Between the limits the vehicle's panel coefficients are the paper's bridge of its limits.
+
+    Each panel's pressure and shear coefficients are bridged, and the vehicle's coefficients
+    are linear in them: so the whole vector at Kn must be C_FM + (C_c - C_FM) exp(-Kn / sqrt 2),
+    with C_FM the free-molecular limit (Kn = 1e3) and C_c the continuum one (Kn = 0), both
+    checked against first principles in the test below. The weight is typed here from the
+    paper's formula (DESIGN.md 4.5), not taken from the source: a wrong exponent fails here.
+    """
+    alpha, beta, mach, temperature = 25 * DEG, 3 * DEG, 21.0, 198.64
+    deflections = ControlDeflections(5 * DEG, 2 * DEG, -3 * DEG)
+
+    def at(knudsen):
+        return np.array(model.panel_coefficients(alpha, beta, mach, knudsen, deflections,
+                                                 temperature))
+    free_molecular, continuum = at(1e3), at(0.0)
+    weight = math.exp(-kn / math.sqrt(2.0))
+    expected = free_molecular + (continuum - free_molecular) * weight
+    assert np.max(np.abs(free_molecular - continuum)) > 0.05  # the limits differ
+    np.testing.assert_allclose(at(kn), expected, rtol=1e-10, atol=1e-12)
+
+
 def test_panel_model_limits_of_the_bridge(model):
     """At Kn = 0 the panels carry Newtonian pressure only; at Kn -> infinity free-molecular."""
     alpha, beta = 25 * DEG, 3 * DEG
