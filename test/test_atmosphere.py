@@ -54,6 +54,20 @@ TABLE_I_HIGH = {
     500: (999.24, 3.0236e-7, 5.215e-13),
     1000: (1000.00, 7.5138e-9, 3.561e-15),
 }
+# The flight corridor, US76 Table I: z [km] -> (T [K], p [Pa], rho [kg/m^3]), as printed, except
+# T at 85 km: the kinetic temperature T_M M/M0, with the printed molecular-scale temperature
+# 188.893 K and M/M0 = 0.999700 (the Standard's Table 8 between 80 and 86 km): 188.836 K.
+CORRIDOR = {
+    70: (219.585, 5.2209e0, 8.2829e-5),
+    75: (208.399, 2.3881e0, 3.9921e-5),
+    85: (188.836, 4.4568e-1, 8.2196e-6),
+    90: (186.87, 1.8359e-1, 3.416e-6),
+    110: (240.00, 7.1042e-3, 9.708e-8),
+}
+# US76 Table 4, the layer bases: geopotential H_b [km], molecular-scale temperature T_M,b [K]
+# and pressure P_b [Pa] (as printed), at geometric z_b = r0 H_b / (r0 - H_b), r0 = 6356.766 km.
+LAYER_BASES = [(11.0, 216.65, 22632.06), (20.0, 216.65, 5474.889), (32.0, 228.65, 868.0187),
+               (47.0, 270.65, 110.9063), (51.0, 270.65, 66.93887), (71.0, 214.65, 3.956420)]
 # US76 Table II: z [km] -> (N [m^-3], M [kg/kmol]), as printed.
 TABLE_II = {86: (1.447e20, 28.95), 120: (5.107e17, 26.20), 200: (7.182e15, 21.30),
             500: (2.192e13, 14.33)}
@@ -140,6 +154,45 @@ def test_table_i_from_86_km(us76: US76Atmosphere, z_km: int) -> None:
         assert props.pressure_Pa == pytest.approx(p_ref, rel=rel)
     if t_ref is not None:
         assert props.temperature_K == pytest.approx(t_ref, abs=0.01)
+
+
+@pytest.mark.parametrize('z_km', sorted(CORRIDOR))
+def test_table_i_in_the_flight_corridor(us76: US76Atmosphere, z_km: int) -> None:
+    """
+    T, p, rho and the mean free path where the maneuvers fly (70-110 km).
+
+    Tolerances: below 86 km as in :func:`test_table_i_below_86_km` (T 10 mK at 85 km, a km from
+    the rounded 86-km break); above as in :func:`test_table_i_from_86_km`. The mean free path
+    L = sqrt(2) / (2 pi sigma^2 N) with N = p / (k T) from the printed p and T (below 86 km,
+    where the Standard's gas is the sea-level mixture): 2e-4.
+    """
+    t_ref, p_ref, rho_ref = CORRIDOR[z_km]
+    props = us76.properties(z_km * KM)
+    rel = 1e-4 if z_km < 86 else 1.5e-3
+    assert props.temperature_K == pytest.approx(t_ref, abs=5e-3 if z_km < 80 else 1e-2)
+    assert props.pressure_Pa == pytest.approx(p_ref, rel=rel)
+    assert props.density_kg_m3 == pytest.approx(rho_ref, rel=rel)
+    if z_km < 86:
+        number_density = p_ref / (K_US76 * t_ref)
+        mean_free_path = math.sqrt(2.0) / (2.0 * math.pi * SIGMA**2 * number_density)
+        assert props.mean_free_path_m == pytest.approx(mean_free_path, rel=2e-4)
+
+
+@pytest.mark.parametrize('base', LAYER_BASES, ids=[f'{b[0]:g}km' for b in LAYER_BASES])
+def test_table_4_at_the_layer_bases(us76: US76Atmosphere, base: tuple) -> None:
+    """
+    T, p and rho = P M0 / (R* T_M) at each layer base below 86 km (US76 Table 4).
+
+    The C2 spline rounds the temperature kink at each base (documented: below 0.03 K in T and
+    1.3e-4 in density): 0.04 K and 2e-4 relative in p and rho.
+    """
+    h_km, t_ref, p_ref = base
+    r0_km = 6356.766
+    z_m = 1e3 * r0_km * h_km / (r0_km - h_km)
+    props = us76.properties(z_m)
+    assert props.temperature_K == pytest.approx(t_ref, abs=0.04)
+    assert props.pressure_Pa == pytest.approx(p_ref, rel=2e-4)
+    assert props.density_kg_m3 == pytest.approx(p_ref * M0 / (R_STAR * t_ref), rel=2e-4)
 
 
 def test_density_checkpoints_of_the_design(us76: US76Atmosphere) -> None:
