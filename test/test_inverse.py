@@ -140,21 +140,129 @@ def test_case3_nominal_and_redundant(runs):
     assert cost(redundant) < 0.5 * cost(nominal)
 
 
-def test_controls_reintegrated_independently_reproduce_the_states(runs):
-    """The run's RK4 steps against scipy's DOP853 at tight tolerance, controls replayed."""
-    scenario, histories, _ = runs['case3_nominal']
+#: The scenarios with continuous thrust: their controls are constant over each step, so the
+#: histories replay exactly (case1_onoff's pulses start and end inside the steps).
+CONTINUOUS = ('case1', 'case2', 'case3_nominal', 'case3_redundant')
+
+
+def _trajectory(runs, name):
+    """States at every step and the end, controls, times, the model, of a full run."""
+    scenario, histories, _ = runs[name]
     model = build_model(scenario.vehicle)
-    n = 200
-    t = histories['t'][:n + 1]
-    controls = np.column_stack([histories[f'control/{c}'][:n + 1]
+    states = np.vstack([histories['state/x'], histories['final_state']])
+    controls = np.column_stack([histories[f'control/{c}']
                                 for c in ('thrust', 'elevator', 'aileron', 'rudder')])
-    states = histories['state/x']
-    result = propagate(model, states[0], (0.0, t[n]), PiecewiseConstantControls(t, controls),
-                       config=PropagatorConfig(relative_tolerance=1e-11,
-                                               absolute_tolerance=1e-9), t_eval=t)
-    position_error = np.max(np.linalg.norm(result.states[:, 0:3] - states[:n + 1, 0:3], axis=1))
-    speed_error = np.max(np.linalg.norm(result.states[:, 3:6] - states[:n + 1, 3:6], axis=1))
-    assert position_error < 0.01 and speed_error < 1e-4
+    t = histories['t']
+    return scenario, model, states, controls, np.append(t, t[-1] + (t[1] - t[0]))
+
+
+def _specific_force_E(scenario, model, states, controls):
+    """
+    Non-gravitational specific force (thrust along body x + aerodynamics) [m/s^2], ECEF.
+
+    From the vehicle's aerodynamic model and US76 directly (not from the equations of motion):
+    C_X, C_Y, C_Z at the state's alpha, beta, Mach, Kn, free-stream temperature and the
+    deflections, times q S, rotated with the state's attitude quaternion.
+    """
+    from aeroassist_ros.core.frames import dcm_from_quaternion
+    out = model.outputs_along(states)
+    temperature = np.asarray(model.atmosphere.properties(out['altitude']).temperature_K,
+                             dtype=float)
+    rows = [np.reshape(v, (1, -1)) for v in (
+        out['angle_of_attack'], out['sideslip'], out['mach'], out['knudsen'], controls[:, 1],
+        controls[:, 2], controls[:, 3], temperature)]
+    coefficients = np.asarray(scenario.vehicle.aerodynamics.coefficient_function()(*rows))
+    area = scenario.vehicle.config.aerodynamics.reference_area_m2
+    aero_B = (out['dynamic_pressure'] * area)[:, None] * coefficients[:3].T
+    thrust_B = np.zeros_like(aero_B)
+    thrust_B[:, 0] = controls[:, 0]
+    dcm_EB = np.array([np.asarray(dcm_from_quaternion(q)).T for q in states[:, 6:10]])
+    return tuple(np.einsum('nij,nj->ni', dcm_EB, f) / states[:, 13:14]
+                 for f in (thrust_B + aero_B, thrust_B, aero_B))
+
+
+@pytest.mark.parametrize('name', CONTINUOUS)
+def test_energy_balance_over_the_whole_maneuver(runs, name):
+    """
+    Delta E = integral of f . V dt over the full run, f the thrust and aerodynamic force per mass.
+
+    E = V^2 / 2 - mu / r - |omega x r|^2 / 2 (Earth-relative, rotating frame: the Coriolis force
+    does no work, the centrifugal one has that potential). The integrand is evaluated at both
+    ends of every step with that step's controls (trapezoid); the residual is compared with the
+    gross work of thrust and drag, each counted positive.
+    """
+    scenario, model, states, controls, t = _trajectory(runs, name)
+    mu, omega = model.earth.mu_m3_s2, np.array([0.0, 0.0, model.earth.rotation_rate_rad_s])
+    r, v = states[:, 0:3], states[:, 3:6]
+    energy = (0.5 * np.sum(v * v, axis=1) - mu / np.linalg.norm(r, axis=1)
+              - 0.5 * np.sum(np.cross(omega, r) ** 2, axis=1))
+    power, gross = [], 0.0
+    for sl in (slice(0, -1), slice(1, None)):
+        total, thrust, aero = _specific_force_E(scenario, model, states[sl], controls)
+        power.append(np.sum(total * v[sl], axis=1))
+        gross += np.sum(0.5 * np.diff(t) * (np.abs(np.sum(thrust * v[sl], axis=1))
+                                            + np.abs(np.sum(aero * v[sl], axis=1))))
+    work = 0.5 * np.diff(t) * (power[0] + power[1])
+    assert gross > 1e6                                  # J/kg: thrust and drag did work
+    assert abs(np.sum(work) - (energy[-1] - energy[0])) < 1e-6 * gross, (
+        np.sum(work), energy[-1] - energy[0], gross)
+
+
+@pytest.mark.parametrize('name', CONTINUOUS)
+def test_inclination_change_equals_the_integrated_lateral_force(runs, name):
+    """
+    The orbit plane turns by the torque of the non-gravitational force (Gauss's equation).
+
+    dh/dt = r x f in inertial axes (gravity is central), h = r x v_I; the inclination of
+    h(0) + integral of r x f dt must be the run's Delta i.
+    """
+    from aeroassist_ros.core.frames import dcm_IE
+    scenario, model, states, controls, t = _trajectory(runs, name)
+    omega = np.array([0.0, 0.0, model.earth.rotation_rate_rad_s])
+    dcm = np.array([np.asarray(dcm_IE(time, model.earth)) for time in t])
+    r_I = np.einsum('nij,nj->ni', dcm, states[:, 0:3])
+    v_I = np.einsum('nij,nj->ni', dcm, states[:, 3:6] + np.cross(omega, states[:, 0:3]))
+    torque = [np.cross(r_I[sl], np.einsum('nij,nj->ni', dcm[sl], _specific_force_E(
+        scenario, model, states[sl], controls)[0])) for sl in (slice(0, -1), slice(1, None))]
+    h = np.cross(r_I[0], v_I[0]) + np.sum(
+        0.5 * np.diff(t)[:, None] * (torque[0] + torque[1]), axis=0)
+    h_final = np.cross(r_I[-1], v_I[-1])
+    inclination = math.atan2(math.hypot(h[0], h[1]), h[2])
+    final = model.outputs_along(states[-1:])['inclination_change'][0]
+    assert math.atan2(math.hypot(h_final[0], h_final[1]), h_final[2]) == pytest.approx(
+        final, abs=1e-12)
+    assert inclination == pytest.approx(final, abs=math.radians(1e-4))
+    if name.startswith('case3'):
+        assert math.degrees(final) == pytest.approx(10.0, abs=0.01)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('name', CONTINUOUS)
+def test_controls_reintegrated_independently_reproduce_the_states(runs, name):
+    """
+    The run's RK4 steps against scipy's DOP853 at tight tolerance, over the whole run.
+
+    The controls are replayed open loop from the run's state at the start of each 20-s segment
+    (every step of the maneuver is covered): the free 6-DOF attitude motion is unstable (the
+    inverse simulation is what stabilizes it), so a single open-loop replay of 500-2000 s
+    would amplify round-off differences of 1e-8 m into kilometres (e-folding in about 5 s).
+    """
+    _, model, states, controls, t = _trajectory(runs, name)
+    segment = 200
+    worst_position = worst_speed = 0.0
+    for start in range(0, controls.shape[0], segment):
+        stop = min(start + segment, controls.shape[0])
+        result = propagate(model, states[start], (t[start], t[stop]),
+                           PiecewiseConstantControls(t[start:stop], controls[start:stop]),
+                           config=PropagatorConfig(relative_tolerance=1e-11,
+                                                   absolute_tolerance=1e-9),
+                           t_eval=t[start:stop + 1])
+        reference = states[start:stop + 1]
+        worst_position = max(worst_position, np.max(np.linalg.norm(
+            result.states[:, 0:3] - reference[:, 0:3], axis=1)))
+        worst_speed = max(worst_speed, np.max(np.linalg.norm(
+            result.states[:, 3:6] - reference[:, 3:6], axis=1)))
+    assert worst_position < 0.01 and worst_speed < 1e-4, (worst_position, worst_speed)
 
 
 def test_relative_degrees_and_roll_law_gain():
