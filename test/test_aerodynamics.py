@@ -516,6 +516,34 @@ def test_heat_rate_limits_of_the_bridge(model):
     assert sutton_graves < middle < free_molecular
 
 
+@pytest.mark.parametrize('kn', [0.1, 0.5, 2.0])
+def test_heat_rate_at_intermediate_knudsen_from_first_principles(model, kn):
+    """
+    q = C_h rho V^3 / 2 with C_h bridged between limits written here from their sources.
+
+    Free-molecular: the energy flux of a drifting Maxwellian onto a fully accommodating wall
+    facing the flow (Schaaf & Chambre 1958; Bird 1994, eq. 7.74 with s_n = s):
+    C_h = [(s^2 + g/(g-1) - (g+1)/(2(g-1)) tau) chi(s) - exp(-s^2)/2] / (2 sqrt(pi) s^3),
+    chi(s) = exp(-s^2) + sqrt(pi) s (1 + erf s), s = M sqrt(g/2), tau = T_w / T_inf.
+    Continuum: Sutton & Graves (1971), q = k sqrt(rho / R_N) V^3. Bridge: the paper's
+    exp(-Kn / sqrt 2) (DESIGN.md 4.5). A wrong factor in q, a wrong exponent or a wrong limit
+    fails here.
+    """
+    config = load_vehicle().config
+    wall, nose = config.aerodynamics.wall_temperature_K, config.heating.nose_radius_m
+    constant = config.heating.sutton_graves_constant
+    rho, v, mach, t_inf, g = 3.9921e-5, 7300.0, 25.2, 208.4, 1.4
+    s = mach * math.sqrt(g / 2.0)
+    tau = wall / t_inf
+    chi = math.exp(-s * s) + math.sqrt(math.pi) * s * (1.0 + math.erf(s))
+    ch_fm = (((s * s + g / (g - 1.0) - (g + 1.0) / (2.0 * (g - 1.0)) * tau) * chi
+              - 0.5 * math.exp(-s * s)) / (2.0 * math.sqrt(math.pi) * s ** 3))
+    q_fm = 0.5 * ch_fm * rho * v ** 3
+    q_c = constant * math.sqrt(rho / nose) * v ** 3
+    expected = q_fm + (q_c - q_fm) * math.exp(-kn / math.sqrt(2.0))
+    assert model.heat_rate_W_m2(rho, v, mach, kn, t_inf) == pytest.approx(expected, rel=1e-9)
+
+
 def test_radiative_equilibrium_wall_temperature(model):
     # epsilon sigma T^4 at T = 1666 K, epsilon = 0.85: 37.1 W/cm^2 (DESIGN.md 4.8).
     q_limit = 0.85 * 5.670374419e-8 * 1666.0 ** 4
