@@ -519,7 +519,7 @@ def test_heat_rate_limits_of_the_bridge(model):
 @pytest.mark.parametrize('kn', [0.1, 0.5, 2.0])
 def test_heat_rate_at_intermediate_knudsen_from_first_principles(model, kn):
     """
-    q = C_h rho V^3 / 2 with C_h bridged between limits written here from their sources.
+    Heat rate q = C_h rho V^3 / 2, C_h bridged between limits written here from their sources.
 
     Free-molecular: the energy flux of a drifting Maxwellian onto a fully accommodating wall
     facing the flow (Schaaf & Chambre 1958; Bird 1994, eq. 7.74 with s_n = s):
