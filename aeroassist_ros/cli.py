@@ -110,7 +110,16 @@ def _run(args: argparse.Namespace) -> int:
         args.overrides = [f'vehicle={args.vehicle}', *args.overrides]
     if args.core_only:
         from .core.runner import run_scenario
-        summary = run_scenario(args.scenario, out, args.overrides, _progress(args.quiet))
+        try:
+            summary = run_scenario(args.scenario, out, args.overrides, _progress(args.quiet))
+        except OSError as error:  # a full disk or a folder gone under the run
+            partial = Path(error.filename) if error.filename else None
+            if partial is not None and partial.parent.resolve() == out.resolve():
+                partial.unlink(missing_ok=True)  # no half-written result file
+            print(f'{"" if args.quiet else chr(10)}aeroassist run: cannot write '
+                  f'{error.filename or out}: '
+                  f'{error.strerror or error}', file=sys.stderr)
+            return 1
     else:
         try:
             graph = importlib.import_module('aeroassist_ros.ros.graph')

@@ -256,11 +256,15 @@ class NodeProcesses:
 
     def start(self, module: str, *args: str, name: str | None = None,
               env: dict[str, str] | None = None, cwd: Path | None = None) -> NodeProcess:
-        """Run ``python -m module args...`` (or a script path ending in .py)."""
-        target = ['-m', module] if not module.endswith('.py') else [module]
+        """Run ``python -m module args...`` (a script path ending in .py, or an executable)."""
+        if os.path.isabs(module) and not module.endswith('.py'):
+            command = [module]  # an installed executable (console script)
+        else:
+            command = [sys.executable, *(['-m', module] if not module.endswith('.py')
+                                         else [module])]
         name = name or module.rsplit('.', 1)[-1]
         log = self.directory / f'{name}-{len(self.started)}.log'
-        process = NodeProcess(name, [sys.executable, *target, *args], log,
+        process = NodeProcess(name, [*command, *args], log,
                               cwd or self.directory, dict(os.environ, **(env or {})))
         self.started.append(process)
         return process

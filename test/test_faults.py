@@ -146,3 +146,22 @@ def test_a_read_only_output_folder_is_refused_at_start(tmp_path):
     reason = 'Read-only file system' if mounted else 'Permission denied'
     assert result.stderr.strip() == (f'aeroassist run: --out {target}: cannot create or write '
                                      f'the output folder ({reason})')
+
+
+def test_a_full_disk_at_the_end_of_a_core_only_run_is_one_line(tmp_path, monkeypatch, capsys):
+    """The run is done but its files do not fit: exit 1, the file and the reason, no traceback."""
+    import errno
+    from aeroassist_ros import cli
+    from aeroassist_ros.core import runner
+
+    def full(path, histories):
+        Path(path).write_bytes(b'PK')  # what a full disk leaves of the file
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
+    monkeypatch.setattr(runner, 'write_histories', full)
+    code = cli.main(['run', 'case1', '--core-only', '--set', 'inverse.duration_s=0.5',
+                     '--out', str(tmp_path / 'out'), '--quiet', '--no-report'])
+    assert code == 1
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert lines == [f'aeroassist run: cannot write {tmp_path / "out" / "histories.npz"}: '
+                     'No space left on device']
+    assert not (tmp_path / 'out' / 'histories.npz').exists()  # no half-written file left

@@ -452,6 +452,27 @@ def joint_state_codec(names):
     return codec
 convert.joint_state_codec = joint_state_codec
 """),
+    # The recorder's disk fills after 400 kB (partial write, then ENOSPC).
+    'disk_full': ('recorder', """
+import errno, os
+from aeroassist_ros.ros import recorder as _rec
+class _SmallDisk:
+    def __init__(self, raw):
+        self._raw, self.room = raw, 400_000
+    def write(self, view):
+        if self.room <= 0:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        written = self._raw.write(view[:self.room])
+        self.room -= written
+        return written
+    def __getattr__(self, name):
+        return getattr(self._raw, name)
+_opened = _rec._UnbufferedFile.__init__
+def _small(self, path):
+    _opened(self, path)
+    self._raw = _SmallDisk(self._raw)
+_rec._UnbufferedFile.__init__ = _small
+"""),
 }
 
 
@@ -503,6 +524,50 @@ def test_a_non_finite_value_on_the_wire_ends_the_run_naming_topic_step_and_field
     assert np.all(np.isfinite(histories['state/x'])) and histories['t'].size >= FAULT_STEP - 1
     summary = json.loads((launcher.out / 'summary.json').read_text())
     assert summary['completed'] is False
+
+
+@pytest.mark.parametrize('disk', ['injected', 'tmpfs'])
+def test_a_full_disk_under_the_recorder_ends_the_run_keeping_what_was_written(
+        tmp_path, private_domain, disk):
+    """
+    ENOSPC while recording: the recorder stops, the run ends naming it, the bag is readable.
+
+    ``injected``: the recorder's file refuses writes after 400 kB. ``tmpfs``: the whole output
+    folder is a 1 MB tmpfs (root only), so the histories and the summary do not fit either.
+    """
+    env = dict(private_domain)
+    if disk == 'injected':
+        env['AEROASSIST_GRAPH_EXECUTABLES'] = _executables(tmp_path / 'bin', 'disk_full')
+    else:
+        (tmp_path / 'out').mkdir()
+        if os.geteuid() != 0 or subprocess.run(
+                ['mount', '-t', 'tmpfs', '-o', 'size=1m', 'tmpfs', str(tmp_path / 'out')],
+                capture_output=True).returncode != 0:
+            pytest.skip('mounting a tmpfs needs root')
+    try:
+        # Small chunks: what reaches the file before the disk fills does not depend on timing.
+        launcher = _Launcher(tmp_path, env, '--set', 'recorder.chunk_size_bytes=16384')
+        code = launcher.wait()
+        out = launcher.output()
+        assert code == 1, out
+        assert 'Traceback' not in out
+        assert ('the graph run failed: recorder exited with code 1 (recorder: ' in out), out
+        assert 'No space left on device: recording stopped; the ' in out
+        assert 'messages written before are readable' in out
+        assert 'is closed and readable' in out
+        if disk == 'tmpfs':  # what did not fit is named; what did is whole
+            assert 'could not write ' in out or (launcher.out / 'summary.json').is_file()
+        with BagReader(launcher.out / 'bag') as reader:
+            assert not reader.complete
+            stamps = [_stamp(m.message) for m in reader.messages(['/state/vector'])]
+            count = sum(1 for _ in reader.messages())
+        metadata = load_yaml(launcher.out / 'bag' / 'metadata.yaml')
+        assert metadata['rosbag2_bagfile_information']['message_count'] == count
+        # Everything recorded before the disk filled is there, from the first step, in order.
+        assert len(stamps) > 10 and stamps == [k * DT_NS for k in range(len(stamps))]
+    finally:
+        if disk == 'tmpfs':
+            subprocess.run(['umount', str(tmp_path / 'out')], check=True)
 
 
 # -- parameters ---------------------------------------------------------------------------------
@@ -707,6 +772,66 @@ def test_the_launch_file_starts_the_graph_with_the_recorder(monkeypatch):
     assert dynamics['parameters'][-1]['lockstep.real_time_factor'] == 2.0
     shutdown = dynamics['on_exit'][0]
     assert type(shutdown.kwargs['event']).__name__ == 'Shutdown'
+
+
+def test_the_nodes_the_launch_file_describes_run_the_graph(monkeypatch, tmp_path,
+                                                           private_domain, node_processes):
+    """
+    Start exactly the processes of the launch description, as ROS 2 launch would, and fly.
+
+    ROS 2 launch is not installable here, so each ``Node`` action of the description (built
+    with the stand-in modules) is turned into its command line the way launch_ros does:
+    ``lib/aeroassist_ros/<executable> <arguments> --ros-args -r __node:=<name>
+    --params-file <each file>`` and the dictionary as one more parameters file; the
+    environment actions are applied, and the shutdown on the dynamics node's exit is the
+    SIGINT the others get. The run must finish and leave a complete bag of every step.
+    """
+    import importlib.util
+    from aeroassist_ros.ros.recorder import dump_yaml
+    _stub_launch(monkeypatch)
+    monkeypatch.delenv('FASTDDS_DEFAULT_PROFILES_FILE', raising=False)
+    monkeypatch.delenv('FASTRTPS_DEFAULT_PROFILES_FILE', raising=False)
+    monkeypatch.setattr('ament_index_python.packages.get_package_share_directory',
+                        lambda package: str(ROOT))
+    spec = importlib.util.spec_from_file_location('aeroassist_launch_run',
+                                                  ROOT / 'launch' / 'aeroassist.launch.py')
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    actions = module.generate_launch_description().args[0]
+    env = dict(private_domain)
+    for action in actions:
+        if type(action).__name__ == 'SetEnvironmentVariable':
+            env[action.args[0]] = action.args[1]
+    opaque = next(a for a in actions if type(a).__name__ == 'OpaqueFunction')
+    bag = tmp_path / 'bag'
+    context = types.SimpleNamespace(launch_configurations={
+        'scenario': 'case1', 'overrides': 'inverse.duration_s=5', 'bag': str(bag),
+        'real_time_factor': '0'})
+    started = {}
+    for node in opaque.kwargs['function'](context):
+        kwargs = node.kwargs
+        files = [p for p in kwargs['parameters'] if isinstance(p, str)]
+        for extra in [p for p in kwargs['parameters'] if isinstance(p, dict)]:
+            path = tmp_path / f'{kwargs["name"]}.params.yaml'
+            path.write_text(dump_yaml({f'/**/{kwargs["name"]}': {'ros__parameters': extra}})
+                            + '\n', encoding='utf-8')
+            files.append(str(path))
+        executable = Path(sys.executable).with_name(kwargs['executable'])
+        assert executable.is_file(), executable  # the console script pip installed
+        argv = [*kwargs.get('arguments', []), '--ros-args', '-r', f'__node:={kwargs["name"]}',
+                *[a for f in files for a in ('--params-file', f)]]
+        started[kwargs['name']] = (node_processes.start(str(executable), *argv,
+                                                        name=kwargs['name'], env=env), kwargs)
+    dynamics, dynamics_kwargs = started['dynamics']
+    assert dynamics.wait(120) == 0, dynamics.output()
+    assert type(dynamics_kwargs['on_exit'][0].kwargs['event']).__name__ == 'Shutdown'
+    for name in ('trajectory_planner', 'inverse_simulation', 'recorder'):
+        process = started[name][0]
+        assert process.stop(30) == 0, process.output()
+    with BagReader(bag) as reader:
+        assert reader.complete
+        stamps = [_stamp(m.message) for m in reader.messages(['/state/vector'])]
+    assert stamps == [k * DT_NS for k in range(51)]
 
 
 def test_an_optimal_plan_crosses_the_wire_bit_for_bit():

@@ -317,8 +317,7 @@ class _RestorationFails:
         return {'return_status': 'Restoration_Failed', 'iter_count': 7}
 
 
-def test_an_ipopt_restoration_failure_is_reported_with_its_status(monkeypatch, tmp_path,
-                                                                     capsys):
+def test_an_ipopt_restoration_failure_is_reported_with_its_status(monkeypatch, tmp_path, capsys):
     from aeroassist_ros.core.planner.solve import OcpSolver, PlannerError
     built = OcpSolver.__init__
 

@@ -162,6 +162,13 @@ def read_graph_bag(bag: str | os.PathLike[str], namespace: str = '') -> GraphBag
     order = sorted(range(len(state.stamps)), key=state.stamps.__getitem__)
     stamps = [state.stamps[i] for i in order]
     answered = vectors['controls'].by_stamp()
+    if not complete:
+        # A bag cut short (a killed recorder, a full disk) may end inside a step: the steps
+        # read are those with every message of theirs in the file.
+        for name in ('state/flight', 'guidance/commands'):
+            if vectors[name].names is not None:
+                present = vectors[name].by_stamp()
+                answered = {t: i for t, i in answered.items() if t in present}
     steps = 0
     while steps < len(stamps) - 1 and stamps[steps] in answered:
         steps += 1

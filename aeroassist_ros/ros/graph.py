@@ -208,20 +208,43 @@ class _Sink:
         self._log, self._echo = log, echo
         self._lock = threading.Lock()
         self.lines: list[str] = []
+        #: Why graph.log stopped (a full disk), None while it is written.
+        self.log_error: OSError | None = None
 
     def write(self, text: str) -> int:
         with self._lock:
-            self._log.write(text)
+            self._write_log(text)
             self.lines.extend(text.splitlines())
             del self.lines[:-200]
             if self._echo is not None:
                 self._echo.write(text)
         return len(text)
 
+    def _write_log(self, text: str) -> None:
+        if self.log_error is not None:
+            return
+        try:
+            self._log.write(text)
+        except OSError as error:  # the run goes on; the message says the log is incomplete
+            self.log_error = error
+
     def flush(self) -> None:
-        self._log.flush()
+        with self._lock:
+            if self.log_error is None:
+                try:
+                    self._log.flush()
+                except OSError as error:
+                    self.log_error = error
         if self._echo is not None:
             self._echo.flush()
+
+    def last_error_of(self, node: str) -> str | None:
+        """Return the last line a child printed about its failure (``[node] node: ...``)."""
+        prefix = f'[{node}] {node}: '
+        for line in reversed(self.lines):
+            if line.startswith(prefix) and not line.startswith(prefix + 'closed '):
+                return line[len(f'[{node}] '):]
+        return None
 
 
 def _prepare_bag_dir(bag_dir: Path, say: Any) -> None:
@@ -289,9 +312,15 @@ def run_graph(scenario: str, out: str | os.PathLike[str], overrides: Sequence[st
     say(f'{loaded.name}: {loaded.config.description}')
     say(f'graph of {len(children)} processes, bag {bag_dir}, log {out_dir / "graph.log"} '
         f'(ROS_DOMAIN_ID {os.environ.get("ROS_DOMAIN_ID", "0")}, ROS logs {env_log})')
-    with open(out_dir / 'graph.log', 'w', encoding='utf-8') as log:
-        sink = _Sink(log, echo)
+    log = open(out_dir / 'graph.log', 'w', encoding='utf-8')
+    sink = _Sink(log, echo)
+    try:
         result, stopped_by = _supervise(children, supervisor_config, sink, runtime)
+    finally:
+        try:
+            log.close()
+        except OSError as error:  # a full disk: the log's end is lost, the run's result is not
+            sink.log_error = sink.log_error or error
     say(f'run {"finished" if result.ok else "ended"}: {result.reason}; reading the bag')
     return _conclude(loaded, out_dir, bag_dir, result, stopped_by, started, sink,
                      write_histories, write_summary, list(overrides or []))
@@ -395,6 +424,9 @@ def _conclude(scenario: Scenario, out_dir: Path, bag_dir: Path, result: RunResul
     from ..core.summary import summarize
 
     failure = None if result.ok else f'the graph run failed: {result.reason}'
+    recorder_error = sink.last_error_of('recorder') if 'recorder' in result.reason else None
+    if failure and recorder_error:
+        failure += f' ({recorder_error})'
     if not bag_dir.is_dir():
         raise GraphRunError(f'aeroassist run: {failure or result.reason}; no bag was written '
                             f'(see {out_dir / "graph.log"})')
@@ -447,15 +479,28 @@ def _conclude(scenario: Scenario, out_dir: Path, bag_dir: Path, result: RunResul
         summary = _optimal_summary(summary, statuses.get('trajectory_planner'), start, config,
                                    histories, scenario)
     summary['overrides'] = overrides
-    write_histories(out_dir / 'histories.npz', histories)
-    write_summary(out_dir / 'summary.json', summary)
-    if completed:
+    unwritten = []
+    for path, write in ((out_dir / 'histories.npz', write_histories),
+                        (out_dir / 'summary.json', write_summary)):
+        try:
+            write(path, summary if path.suffix == '.json' else histories)
+        except OSError as error:  # a full disk: no partial file, and say so
+            path.unlink(missing_ok=True)
+            unwritten.append(f'{path.name} ({error.strerror or error})')
+    if sink.log_error is not None:
+        unwritten.append(f'the end of graph.log ({sink.log_error.strerror or sink.log_error})')
+    if completed and not unwritten:
         return summary
     done = f'{histories["t"].size} of {steps_expected} steps'
     errors = [f'{n}: {s.message}' for n, s in statuses.items() if s.level == 'ERROR']
     detail = f' ({"; ".join(errors)})' if errors else ''
+    outputs = (f'could not write {", ".join(unwritten)} in {out_dir}' if unwritten else
+               f'summary and histories of the steps done in {out_dir}')
     readable = (f'the bag {bag_dir} is closed and readable ({extra["bag_messages"]} messages, '
-                f'{done}); summary and histories of the steps done in {out_dir}')
+                f'{done}); {outputs}')
+    if completed:
+        raise GraphRunError(f'aeroassist run: the run finished but {outputs}; the bag {bag_dir} '
+                            'is closed and readable')
     if stopped_by is not None:
         code = 128 + int(getattr(signal, stopped_by, signal.SIGTERM))
         raise GraphRunError(f'aeroassist run: stopped by {stopped_by}; {readable}', code)

@@ -31,7 +31,8 @@ SIGKILL every message older than that is in the file (read it with
 
 A write the system refuses (a full disk, a quota, an I/O error) stops the bag: the file is cut
 back to the last whole record (so every chunk written before stays readable), nothing more is
-written to it, ``metadata.yaml`` gives the counts of what the file holds, and
+written to it, ``metadata.yaml`` gives the counts of what the file holds (written into the 64 KiB
+that ``.space-reserve`` kept free in the bag directory while recording), and
 :class:`BagWriteError` says so in one line (the recorder then exits with status 1).
 """
 
@@ -362,6 +363,10 @@ class TopicRecord:
     message_count: int = 0
 
 
+#: Bytes kept free in the bag directory while recording, for the final metadata.yaml.
+_RESERVE_BYTES = 65536
+
+
 class BagWriteError(OSError):
     """The system refused a write to the bag (full disk, quota, I/O error): the bag stopped."""
 
@@ -406,9 +411,12 @@ class BagWriter:
         self.closed = False
         #: The refused write that stopped the bag (None while it is healthy).
         self.failure: BagWriteError | None = None
-        # Counts of what is in the file (the messages of every chunk written so far).
-        self._durable: tuple[int, dict[str, int], int, int] = (0, {}, NO_START_NS, 0)
         self._file = _UnbufferedFile(self.mcap_path)
+        self._reserve = self.bag_dir / '.space-reserve'
+        try:  # room kept for the last metadata.yaml should the disk fill up (freed then)
+            self._reserve.write_bytes(bytes(_RESERVE_BYTES))
+        except OSError:
+            self._reserve.unlink(missing_ok=True)
         self._writer = Writer(self._file,  # type: ignore[arg-type]
                               chunk_size=self.config.chunk_size_bytes,
                               compression=_COMPRESSION[self.config.compression])
@@ -461,7 +469,6 @@ class BagWriter:
         """
         if self.failure is not None:
             raise self.failure
-        before = self._file.written
         try:
             self._writer.add_message(channel_id=channel_id, log_time=log_time_ns, data=data,
                                      publish_time=publish_time_ns,
@@ -474,17 +481,18 @@ class BagWriter:
             self.start_ns = log_time_ns
         if log_time_ns > self.end_ns:
             self.end_ns = log_time_ns
-        if self._file.written != before:  # a chunk (with this message) reached the file
-            self._mark_durable()
-
-    def _mark_durable(self) -> None:
-        self._durable = (self.message_count,
-                         {name: t.message_count for name, t in self.topics.items()},
-                         self.start_ns, self.end_ns)
 
     def _fail(self, error: OSError) -> BagWriteError:
-        """Stop the bag after a refused write; the counts fall back to what the file holds."""
-        count, per_topic, start, end = self._durable
+        """Stop the bag after a refused write; the counts become those of what the file holds."""
+        from ..analysis.reader import BagReader
+        self._reserve.unlink(missing_ok=True)  # room for metadata.yaml
+        per_topic = dict.fromkeys(self.topics, 0)
+        start, end = NO_START_NS, 0
+        with BagReader(self.mcap_path) as reader:  # every whole record (the file was cut back)
+            for message in reader.messages(decode=False):
+                per_topic[message.topic] = per_topic.get(message.topic, 0) + 1
+                start, end = min(start, message.log_time_ns), max(end, message.log_time_ns)
+        count = sum(per_topic.values())
         lost = self.message_count - count
         self.message_count, self.start_ns, self.end_ns = count, start, end
         for name, topic in self.topics.items():
@@ -508,7 +516,6 @@ class BagWriter:
             raise self.failure
         try:
             self._writer.flush()
-            self._mark_durable()
             self.write_metadata_yaml()
         except OSError as error:
             raise self._fail(error) from None
@@ -546,15 +553,36 @@ class BagWriter:
         self._writer.add_metadata('rosbag2', {'serialized_metadata': dump_yaml(self.metadata())})
 
     def write_metadata_yaml(self) -> None:
-        """(Re)write ``metadata.yaml`` atomically with the current counts."""
+        """
+        (Re)write ``metadata.yaml`` atomically with the current counts.
+
+        When the disk is full and the bag stopped, the copy does not fit: the file is then
+        rewritten in place, in the blocks it already holds (the new text is a few bytes longer
+        at most); if even that fails the previous, whole, ``metadata.yaml`` stays.
+        """
         text = dump_yaml({'rosbag2_bagfile_information': self.metadata()}) + '\n'
         temporary = self.bag_dir / '.metadata.yaml.tmp'
+        target = self.bag_dir / 'metadata.yaml'
         try:
             temporary.write_text(text, encoding='utf-8')
         except OSError:
             temporary.unlink(missing_ok=True)  # the previous metadata.yaml stays whole
-            raise
-        os.replace(temporary, self.bag_dir / 'metadata.yaml')
+            if self.failure is None or not target.is_file():
+                raise
+            data = text.encode('utf-8')
+            with open(target, 'r+b') as handle:
+                old = handle.read()
+                try:
+                    handle.seek(0)
+                    handle.write(data)
+                    handle.truncate(len(data))
+                except OSError:
+                    handle.seek(0)
+                    handle.write(old)  # the same blocks: fits again
+                    handle.truncate(len(old))
+                    raise
+            return
+        os.replace(temporary, target)
 
     # -- closing ----------------------------------------------------------------------------------
 
@@ -579,7 +607,6 @@ class BagWriter:
         try:
             if not failed_before:
                 self._writer.flush()
-                self._mark_durable()
                 self._write_metadata_record()
                 self._writer.finish()
                 self._file.fsync()
@@ -587,6 +614,7 @@ class BagWriter:
             self._fail(error)
         finally:
             self._file.close()
+            self._reserve.unlink(missing_ok=True)
             try:
                 self.write_metadata_yaml()
             except OSError as error:
