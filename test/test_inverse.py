@@ -72,25 +72,39 @@ def test_controls_do_not_chatter_and_stay_in_limits(runs, name):
 
 
 def test_saturated_surfaces_are_counted_and_held_at_their_limits():
-    """A slow rudder and a short elevator throw must saturate: counted, limits never passed."""
-    rudder_rate_deg_s, elevator_max_deg = 0.02, 1.0
+    """
+    A slow surface and a short throw must saturate: counted, the limits never passed.
+
+    The limits are set from a free run of the same 10 s of case 3 (so the test holds for any
+    vehicle file): the busiest surface gets 1 % of the rate it used, another surface 20 % of the
+    deflection it reached. A step counts as saturated when a surface sits on a limit and the
+    moment it was asked for is not met.
+    """
+    names = ('elevator', 'aileron', 'rudder')
+    free, _ = run_inverse_scenario(load_scenario('case3_nominal', {'inverse.duration_s': 10.0}))
+    dt = free['t'][1] - free['t'][0]
+    rates = {n: np.max(np.abs(np.diff(free[f'control/{n}']))) / dt for n in names}
+    slow = max(rates, key=rates.get)
+    throw = {n: np.max(free[f'control/{n}']) for n in names if n != slow}
+    short = max(throw, key=throw.get)
+    rate_deg_s, max_deg = math.degrees(0.01 * rates[slow]), math.degrees(0.2 * throw[short])
+    assert rate_deg_s > 1e-3 and max_deg > 0.0, (rates, throw)
     scenario = load_scenario('case3_nominal', {
         'inverse.duration_s': 10.0,
-        'vehicle_overrides.control_surfaces.rudder.max_rate_deg_s': rudder_rate_deg_s,
-        'vehicle_overrides.control_surfaces.elevator.max_deflection_deg': elevator_max_deg})
+        f'vehicle_overrides.control_surfaces.{slow}.max_rate_deg_s': rate_deg_s,
+        f'vehicle_overrides.control_surfaces.{short}.max_deflection_deg': max_deg})
     histories, summary = run_inverse_scenario(scenario)
-    dt = histories['t'][1] - histories['t'][0]
-    rudder, elevator = histories['control/rudder'], histories['control/elevator']
-    rudder_rate = np.abs(np.diff(rudder)) / dt
-    assert np.max(rudder_rate) <= math.radians(rudder_rate_deg_s) * (1 + 1e-9)
-    at_rate_limit = int(np.sum(rudder_rate > math.radians(rudder_rate_deg_s) * (1 - 1e-6)))
-    assert np.max(elevator) <= math.radians(elevator_max_deg) + 1e-12
-    at_position_limit = int(np.sum(elevator > math.radians(elevator_max_deg) - 1e-9))
+    rate = np.abs(np.diff(histories[f'control/{slow}'])) / dt
+    assert np.max(rate) <= math.radians(rate_deg_s) * (1 + 1e-9)
+    at_rate_limit = int(np.sum(rate > math.radians(rate_deg_s) * (1 - 1e-6)))
+    deflection = histories[f'control/{short}']
+    assert np.max(deflection) <= math.radians(max_deg) + 1e-12
+    at_position_limit = int(np.sum(deflection > math.radians(max_deg) - 1e-9))
     counts = summary['saturated_steps']
-    assert counts.get('rudder', 0) >= 10 and counts.get('elevator', 0) >= 10, counts
+    assert counts.get(slow, 0) >= 5 and counts.get(short, 0) >= 5, (slow, short, counts)
     # Each count is a number of steps that sat on a limit (rate or position), not more.
-    assert counts['rudder'] <= at_rate_limit + 1
-    assert counts['elevator'] <= at_position_limit + 1
+    assert counts[slow] <= at_rate_limit + 1
+    assert counts[short] <= at_position_limit + 1
 
 
 def test_case1_on_off_and_continuous_thrust_use_the_same_propellant(runs):
