@@ -59,7 +59,8 @@ def test_colcon_build_and_test_in_a_scratch_workspace(tmp_path):
     src = tmp_path / 'ws' / 'src'
     src.mkdir(parents=True)
     shutil.copytree(ROOT, src / PACKAGE, ignore=shutil.ignore_patterns(
-        '.venv', '.git', 'out', 'build', 'install', 'log', '*.egg-info', '__pycache__'))
+        '.venv', '.venv-*', '.lock-venv*', '.git', 'out', 'build', 'install', 'log',
+        '*.egg-info', '__pycache__'))
     ws = tmp_path / 'ws'
     env = dict(os.environ, AMENT_PREFIX_PATH=str(BIN.parent), COLCON_HOME=str(tmp_path / 'ch'))
     build = subprocess.run([str(BIN / 'colcon'), 'build', '--base-paths', 'src'], cwd=ws,

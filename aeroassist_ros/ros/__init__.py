@@ -19,4 +19,55 @@ Modules:
   by the tests and the benchmarks.
 
 Bags are read without ROS by :mod:`aeroassist_ros.analysis.reader`.
+
+:func:`ros_environment` gives a process what rclpy needs from the interpreter's own prefix
+(the virtual environment holding the ROS 2 wheels is an ament prefix), so the executables work
+without a sourced set-up file or a variable exported by hand.
 """
+
+from __future__ import annotations
+
+from collections.abc import MutableMapping
+import os
+from pathlib import Path
+import sys
+
+__all__ = ['ros_environment']
+
+
+def ros_environment(environ: MutableMapping[str, str] | None = None,
+                    prefix: str | None = None) -> dict[str, str]:
+    """
+    Put this interpreter's prefix first on ``AMENT_PREFIX_PATH`` when it is an ament prefix.
+
+    rcl finds the RMW implementation and the message type support through the ament index
+    (``<prefix>/share/ament_index``) of every prefix on ``AMENT_PREFIX_PATH``. A virtual
+    environment with the ROS 2 wheels is such a prefix; it goes first so that its libraries,
+    the ones its rclpy was built with, are found before those of a sourced ROS installation
+    (kept after it). Nothing changes for an interpreter whose prefix has no ament index.
+
+    Parameters
+    ----------
+    environ
+        The environment to update (default ``os.environ``, which the C libraries and child
+        processes see).
+    prefix
+        The prefix (default ``sys.prefix``).
+
+    Returns
+    -------
+    dict
+        The variables set (empty when nothing was needed).
+
+    """
+    environ = os.environ if environ is None else environ
+    prefix = sys.prefix if prefix is None else prefix
+    if not (Path(prefix) / 'share' / 'ament_index').is_dir():
+        return {}
+    paths = [p for p in environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p]
+    if paths and Path(paths[0]).resolve() == Path(prefix).resolve():
+        return {}
+    rest = [p for p in paths if Path(p).resolve() != Path(prefix).resolve()]
+    changed = {'AMENT_PREFIX_PATH': os.pathsep.join([prefix, *rest])}
+    environ.update(changed)
+    return changed

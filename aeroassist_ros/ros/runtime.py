@@ -12,7 +12,9 @@ Process plumbing shared by the package's node executables.
   has not acknowledged enough samples yet (back-pressure), instead of losing the message.
 - :class:`Inbox` waits on a few subscriptions with a dedicated wait set and takes messages
   directly: it avoids rebuilding the executor's wait set for every message, which is what
-  limits rclpy executors to a few thousand messages per second.
+  limits rclpy executors to a few thousand messages per second. rclpy has no public wait-set
+  API, so :func:`_rcl_wait_set` is the package's one use of rclpy's C extension (the same
+  ``WaitSet`` signature in rclpy 7.x, Jazzy, and 9.x, Kilted; the test suite runs it on both).
 - :func:`declare_config` declares a core :class:`~aeroassist_ros.core.params.Config` as ROS
   parameters (one per declared value, with unit, range and description) and builds it back
   from their values; :class:`ConfigParameters` also validates later sets of its dynamic ones.
@@ -34,13 +36,13 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 import rclpy
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.guard_condition import GuardCondition
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.publisher import Publisher
 from rclpy.signals import SignalHandlerOptions
 from rclpy.subscription import Subscription
 
+from . import ros_environment
 from ..core.params import Config, ConfigError
 
 __all__ = ['StopRequest', 'MatchTimeout', 'PublishTimeout', 'init', 'shutdown', 'wait_until',
@@ -107,7 +109,12 @@ def ros_argv(argv: Sequence[str] | None) -> tuple[list[str], list[str]]:
 
 
 def init(args: Sequence[str] | None = None) -> rclpy.context.Context:
-    """Initialize rclpy for a node process, without rclpy's signal handlers (see StopRequest)."""
+    """
+    Initialize rclpy for a node process, without rclpy's signal handlers (see StopRequest).
+
+    The environment rclpy needs comes from this interpreter first (:func:`ros_environment`).
+    """
+    ros_environment()
     rclpy.init(args=list(args) if args is not None else None,
                signal_handler_options=SignalHandlerOptions.NO)
     return rclpy.get_default_context()
@@ -179,12 +186,32 @@ def publish_reliably(publisher: Publisher, msg: Any, timeout_s: float) -> None:
         try:
             publisher.publish(msg)
             return
-        except _rclpy.RCLError as error:
+        except RuntimeError as error:  # rclpy's RCLError (a RuntimeError in rclpy 7 and 9)
             if 'cannot publish' not in str(error) or time.monotonic() >= deadline:
                 raise PublishTimeout(f'{publisher.topic_name}: a reliable subscriber did not '
                                      f'accept the message within {timeout_s:g} s ({error})'
                                      ) from None
             time.sleep(0.0005)
+
+
+def _rcl_wait_set(context: rclpy.context.Context, subscriptions: int, guards: int) -> Any:
+    """
+    Create an rcl wait set for ``subscriptions`` subscriptions and ``guards`` guard conditions.
+
+    The one place that uses rclpy's C extension (no public wait-set API in rclpy 7.x or 9.x;
+    rclpy's executors build theirs the same way). A ``RuntimeError`` names the rclpy version
+    if a later release changes it.
+    """
+    handle = context.handle
+    if handle is None:
+        raise RuntimeError('rclpy context not initialized')
+    try:
+        from rclpy.impl.implementation_singleton import rclpy_implementation
+        return rclpy_implementation.WaitSet(subscriptions, guards, 0, 0, 0, 0, handle)
+    except (ImportError, AttributeError, TypeError) as error:
+        from importlib.metadata import version
+        raise RuntimeError(f'rclpy {version("ros-rclpy")}: its wait set is not the one of rclpy '
+                           f'7.x/9.x that Inbox uses ({error})') from None
 
 
 class Inbox:
@@ -203,9 +230,7 @@ class Inbox:
         self._destroyed = False
 
     def _new_wait_set(self) -> Any:
-        handle = self._node.context.handle
-        assert handle is not None, 'rclpy context not initialized'
-        return _rclpy.WaitSet(len(self._subscriptions), 1, 0, 0, 0, 0, handle)
+        return _rcl_wait_set(self._node.context, len(self._subscriptions), 1)
 
     @property
     def subscriptions(self) -> list[Subscription]:
