@@ -39,9 +39,8 @@ FIND_PYTHON = for v in $(PYTHON_VERSIONS); do \
 	done; exit 1
 PYTHON ?= $(shell $(FIND_PYTHON))
 
-# The venv is an ament prefix: rclpy finds its type support and message packages there.
-export AMENT_PREFIX_PATH := $(VENV_ABS)
-export RMW_IMPLEMENTATION ?= rmw_fastrtps_cpp
+# Nothing else to export: the package's executables put their own prefix (the venv, an ament
+# prefix holding the ROS 2 libraries) on AMENT_PREFIX_PATH themselves.
 export ROS_LOG_DIR ?= $(abspath $(OUT))/ros-log
 export PYTHONDONTWRITEBYTECODE := 1
 

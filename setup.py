@@ -32,6 +32,9 @@ setup(
         *_tree('launch'),
     ],
     install_requires=['setuptools'],
+    # colcon test runs pytest only for a package that declares it (else unittest, which finds
+    # none of the pytest tests: Python 3.12 fails on that, 3.11 passed with nothing run).
+    extras_require={'test': ['pytest']},
     zip_safe=False,
     maintainer='aeroassist_ros maintainers',
     maintainer_email='maintainers@aeroassist-ros.example',

@@ -52,6 +52,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument('--vehicle', default=None,
                      help='vehicle name in config/vehicles or a YAML path (default: the '
                      "scenario's vehicle key; the same as --set vehicle=NAME)")
+    run.add_argument('--namespace', default='', metavar='NS',
+                     help='ROS namespace of the whole graph (default: the root; each run '
+                     'takes a free ROS domain unless ROS_DOMAIN_ID is set, see docs/ros.md)')
     run.add_argument('--quiet', action='store_true', help='no progress output')
     run.add_argument('--no-report', action='store_true',
                      help='do not write report.md and its figures beside the summary')
@@ -126,7 +129,8 @@ def _run(args: argparse.Namespace) -> int:
         except ModuleNotFoundError as error:
             raise SystemExit(f'aeroassist run: the ROS graph is not available ({error}); '
                              'use --core-only') from None
-        summary = graph.run_graph(args.scenario, out, args.overrides, quiet=args.quiet)
+        summary = graph.run_graph(args.scenario, out, args.overrides, quiet=args.quiet,
+                                  namespace=args.namespace)
     if not args.quiet:
         print(file=sys.stderr)
     if not args.no_report:

@@ -14,7 +14,11 @@ launch shuts down, which stops the others with SIGINT: the recorder closes the b
 
 Arguments: ``scenario`` (name or YAML path), ``overrides`` (``KEY=VALUE`` items separated by
 spaces, the ``--set`` of ``aeroassist run`` for scenario keys), ``bag`` (bag directory to
-create), ``real_time_factor`` (0: as fast as possible).
+create), ``real_time_factor`` (0: as fast as possible), ``namespace`` (the whole graph in
+this namespace: every node, its topics, and ``/clock`` remapped to ``<namespace>/clock``, so
+that two graphs run side by side in one domain; the recorder resolves its topics there too),
+``use_sim_time`` (of the planner and the inverse simulation, default true: they follow the
+dynamics node's ``/clock``; the dynamics node owns sim time and never uses it).
 """
 
 import os
@@ -33,12 +37,18 @@ PACKAGE = 'aeroassist_ros'
 def _graph(context, *args, **kwargs):
     """Build the four node actions once the arguments are known."""
     from aeroassist_ros.ros.contract import recorded_topics
+    from aeroassist_ros.ros.graph import namespace_arguments, normalize_namespace
 
     share = get_package_share_directory(PACKAGE)
     scenario = LaunchConfiguration('scenario').perform(context)
     overrides = LaunchConfiguration('overrides').perform(context).split()
     bag = LaunchConfiguration('bag').perform(context)
     real_time_factor = float(LaunchConfiguration('real_time_factor').perform(context))
+    namespace = normalize_namespace(LaunchConfiguration('namespace').perform(context))
+    use_sim_time = LaunchConfiguration('use_sim_time').perform(context).lower() in (
+        'true', '1', 'yes')
+    # __ns and the /clock remapping, given to every node as --ros-args (see the docstring).
+    ros_arguments = namespace_arguments(namespace)
     graph_file = os.path.join(share, 'config', 'graph', f'{scenario}.yaml')
 
     def parameters(node, **values):
@@ -52,14 +62,17 @@ def _graph(context, *args, **kwargs):
 
     return [
         Node(package=PACKAGE, executable='recorder', name='recorder', output='screen',
-             arguments=['-o', bag, *recorded_topics(), '--custom', f'scenario={scenario}'],
-             parameters=parameters('recorder')),
+             arguments=['-o', bag, *recorded_topics(namespace), '--custom',
+                        f'scenario={scenario}'],
+             ros_arguments=ros_arguments, parameters=parameters('recorder')),
         Node(package=PACKAGE, executable='trajectory_planner', name='trajectory_planner',
-             output='screen', parameters=parameters('trajectory_planner')),
+             output='screen', ros_arguments=ros_arguments,
+             parameters=parameters('trajectory_planner', use_sim_time=use_sim_time)),
         Node(package=PACKAGE, executable='inverse_simulation', name='inverse_simulation',
-             output='screen', parameters=parameters('inverse_simulation')),
+             output='screen', ros_arguments=ros_arguments,
+             parameters=parameters('inverse_simulation', use_sim_time=use_sim_time)),
         Node(package=PACKAGE, executable='dynamics', name='dynamics', output='screen',
-             parameters=parameters('dynamics', **{
+             ros_arguments=ros_arguments, parameters=parameters('dynamics', **{
                  'lockstep.real_time_factor': real_time_factor}),
              on_exit=[EmitEvent(event=Shutdown(reason='the dynamics node ended the run'))]),
     ]
@@ -77,6 +90,12 @@ def generate_launch_description():
                               description='Bag directory to create (rosbag2 layout, MCAP)'),
         DeclareLaunchArgument('real_time_factor', default_value='0.0',
                               description='Sim seconds per wall second (0: as fast as possible)'),
+        DeclareLaunchArgument('namespace', default_value='',
+                              description='Namespace of the whole graph, /clock included '
+                              '(empty: the root)'),
+        DeclareLaunchArgument('use_sim_time', default_value='true',
+                              description='use_sim_time of the planner and the inverse '
+                              'simulation (the dynamics node owns /clock)'),
     ]
     if not (os.environ.get('FASTDDS_DEFAULT_PROFILES_FILE')
             or os.environ.get('FASTRTPS_DEFAULT_PROFILES_FILE')):

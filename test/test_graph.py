@@ -742,13 +742,13 @@ def test_the_launch_file_starts_the_graph_with_the_recorder(monkeypatch):
     arguments = {a.args[0]: a.kwargs['default_value'] for a in actions
                  if type(a).__name__ == 'DeclareLaunchArgument'}
     assert arguments == {'scenario': 'case3_nominal', 'overrides': '', 'bag': 'bag',
-                         'real_time_factor': '0.0'}
+                         'real_time_factor': '0.0', 'namespace': '', 'use_sim_time': 'true'}
     env = [a.args for a in actions if type(a).__name__ == 'SetEnvironmentVariable']
     assert env == [('FASTDDS_DEFAULT_PROFILES_FILE', str(ROOT / 'config' / 'fastdds.xml'))]
     opaque = next(a for a in actions if type(a).__name__ == 'OpaqueFunction')
     context = types.SimpleNamespace(launch_configurations={
         'scenario': 'case1', 'overrides': 'inverse.duration_s=20', 'bag': 'b',
-        'real_time_factor': '2'})
+        'real_time_factor': '2', 'namespace': '', 'use_sim_time': 'true'})
     nodes = opaque.kwargs['function'](context)
     # Every installed file is found through the ament index, under this package's name.
     assert looked_up and set(looked_up) == {'aeroassist_ros'}
@@ -772,6 +772,18 @@ def test_the_launch_file_starts_the_graph_with_the_recorder(monkeypatch):
     assert dynamics['parameters'][-1]['lockstep.real_time_factor'] == 2.0
     shutdown = dynamics['on_exit'][0]
     assert type(shutdown.kwargs['event']).__name__ == 'Shutdown'
+    for node in nodes:  # the root namespace: no remapping
+        assert not node.kwargs['ros_arguments']
+    for node in nodes[1:3]:
+        assert node.kwargs['parameters'][-1]['use_sim_time'] is True
+    # namespace:=/sc1 puts every node there, /clock included; the recorder records it all.
+    context.launch_configurations.update(namespace='sc1', use_sim_time='false')
+    nodes = opaque.kwargs['function'](context)
+    for node in nodes:
+        assert node.kwargs['ros_arguments'] == ['-r', '__ns:=/sc1', '-r', '/clock:=/sc1/clock']
+    assert set(contract.recorded_topics('/sc1')) <= set(nodes[0].kwargs['arguments'])
+    for node in nodes[1:3]:
+        assert node.kwargs['parameters'][-1]['use_sim_time'] is False
 
 
 def test_the_nodes_the_launch_file_describes_run_the_graph(monkeypatch, tmp_path,

@@ -133,3 +133,4 @@ def test_pip_install_puts_data_files_and_scripts_in_the_prefix(tmp_path):
     assert (share / 'package.xml').is_file()
     assert (target / 'share' / 'ament_index' / 'resource_index' / 'packages' / PACKAGE).is_file()
     assert any((share / 'config' / 'vehicles').glob('*.yaml'))
+

@@ -5,8 +5,9 @@ The wire contract of the node graph: node names, topics, types, QoS and vector l
 
 One table (:data:`TOPICS`) says which node publishes what, with which type and QoS; the nodes,
 the graph runner, the launch file's recorder arguments, the bag analysis and the documentation
-all read it from here. Topic names are relative, so a launch ``PushRosNamespace`` moves the
-whole graph. Everything is SI and radians (REP-103); frames are named in :mod:`.convert`.
+all read it from here. Topic names are relative except ``/clock``: a graph in a namespace
+gets ``__ns`` and ``/clock`` remapped into it (:func:`aeroassist_ros.ros.graph.
+namespace_arguments`). Everything is SI and radians (REP-103); frames are named in :mod:`.convert`.
 
 QoS
     ``stream``: reliable, volatile, keep-all. Every per-step topic uses it, so a reader that

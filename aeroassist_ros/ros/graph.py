@@ -25,6 +25,13 @@ plus ``mode: graph``, ``bag``, ``real_time_factor``, ``lockstep_steps_per_s``, `
 each node's exit, peak memory and last status), ``histories.npz``, ``parameters.yaml`` (the
 ROS parameters given to the nodes), ``graph.log`` (every line of the run).
 
+Isolation (:mod:`.isolation`): a run in the default environment (``ROS_DOMAIN_ID`` not set)
+takes a free ROS domain of its own, so any number of runs on one machine never hear each other;
+with ``ROS_DOMAIN_ID`` set, the run uses that domain, and ``namespace`` (``aeroassist run
+--namespace /sc1``) puts the whole graph in a namespace (every node, its topics, and ``/clock``
+remapped to ``<namespace>/clock``) so that several runs share one domain side by side. The
+output folder is locked too: a second run into the same ``--out`` is refused.
+
 Children are ``python -m aeroassist_ros.ros.<module>`` with this interpreter, or, when
 ``AEROASSIST_GRAPH_EXECUTABLES`` names a folder (e.g. ``install/aeroassist_ros/lib/
 aeroassist_ros`` of a colcon workspace), the executables found there.
@@ -34,8 +41,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 import dataclasses
+import hashlib
 import os
 from pathlib import Path
+import re
 import shutil
 import signal
 import sys
@@ -46,6 +55,7 @@ from typing import Any, IO
 from .contract import NODES, recorded_topics
 from .dynamics_node import DynamicsNodeConfig
 from .inverse_node import InverseNodeConfig
+from .isolation import claim_run, DomainBusy, lock_file
 from .planner_node import PlannerNodeConfig
 from .recorder import dump_yaml, RecorderConfig
 from .supervisor import ChildSpec, ReadySpec, RunResult, Supervisor, SupervisorConfig
@@ -54,7 +64,7 @@ from ..core.resources import config_dir
 from ..core.scenarios import load_scenario, Scenario
 
 __all__ = ['GraphConfig', 'NODE_CONFIGS', 'GraphRunError', 'split_overrides', 'run_graph',
-           'graph_children', 'dds_environment']
+           'graph_children', 'dds_environment', 'normalize_namespace', 'namespace_arguments']
 
 #: Node -> the Config of its own parameters (``--set <node>.<key>=<value>``).
 NODE_CONFIGS: dict[str, type[Config]] = {
@@ -136,6 +146,34 @@ def split_overrides(overrides: Sequence[str] | None
     return scenario_items, nodes, config
 
 
+def normalize_namespace(namespace: str | None) -> str:
+    """
+    Return ``namespace`` as an absolute ROS namespace (``/a/b``), or '' for the root.
+
+    Raises
+    ------
+    ConfigError
+        When it is not a valid ROS namespace (parts of letters, digits and underscores, not
+        starting with a digit).
+
+    """
+    text = (namespace or '').strip().strip('/')
+    if not text:
+        return ''
+    if not re.fullmatch(r'[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*', text):
+        raise ConfigError(f'--namespace: {namespace!r} is not a ROS namespace (parts of '
+                          'letters, digits and underscores separated by /, not starting with '
+                          'a digit)')
+    return f'/{text}'
+
+
+def namespace_arguments(namespace: str) -> list[str]:
+    """``--ros-args`` items that put a node in ``namespace``, ``/clock`` included ([] for '')."""
+    if not namespace:
+        return []
+    return ['-r', f'__ns:={namespace}', '-r', f'/clock:={namespace}/clock']
+
+
 def _executable(node: str) -> tuple[str, ...]:
     folder = os.environ.get('AEROASSIST_GRAPH_EXECUTABLES')
     if folder:
@@ -154,13 +192,15 @@ def graph_children(bag_dir: Path, parameters_file: Path, scenario: Scenario,
         if graph_file.is_file():
             files.append(graph_file)
         files.append(parameters_file)
-        return ['--ros-args', *[a for f in files for a in ('--params-file', str(f))]]
+        return ['--ros-args', *[a for f in files for a in ('--params-file', str(f))],
+                *namespace_arguments(namespace)]
 
     env = tuple(_CHILD_ENV.items())
+    node_namespace = namespace or '/'
     recorder = ChildSpec(
         'recorder', (*_executable('recorder'), '-o', str(bag_dir), *recorded_topics(namespace),
                      '--custom', f'scenario={scenario.name}', *ros_args('recorder')),
-        role='recorder', ready=ReadySpec('recorder'), env=env)
+        role='recorder', ready=ReadySpec('recorder', namespace=node_namespace), env=env)
     children = [recorder]
     for node in NODES[1:]:
         # Started together once the recorder is up (their inputs come through transient-local
@@ -168,7 +208,8 @@ def graph_children(bag_dir: Path, parameters_file: Path, scenario: Scenario,
         # readiness: in the graph with its status publisher.
         children.append(ChildSpec(node, (*_executable(node), *ros_args(node)),
                                   role='main' if node == 'dynamics' else 'node',
-                                  ready=ReadySpec(node, publishes=('/status',)), env=env,
+                                  ready=ReadySpec(node, publishes=(f'{namespace}/status',),
+                                                  namespace=node_namespace), env=env,
                                   wait_ready=False))
     return children
 
@@ -258,7 +299,7 @@ def _prepare_bag_dir(bag_dir: Path, say: Any) -> None:
 
 
 def run_graph(scenario: str, out: str | os.PathLike[str], overrides: Sequence[str] | None = None,
-              *, quiet: bool = False) -> dict[str, Any]:
+              *, quiet: bool = False, namespace: str = '') -> dict[str, Any]:
     """
     Run a scenario through the node graph (see the module docstring); return the summary.
 
@@ -272,27 +313,59 @@ def run_graph(scenario: str, out: str | os.PathLike[str], overrides: Sequence[st
         ``KEY=VALUE`` items: scenario keys, ``<node>.<parameter>`` or ``graph.<key>``.
     quiet
         Print nothing while running (everything still goes to ``graph.log``).
+    namespace
+        ROS namespace of the whole graph ('' for the root; see the module docstring).
 
     Raises
     ------
     ConfigError
-        For an unknown scenario or a bad override, before any node starts.
+        For an unknown scenario, a bad override or namespace, before any node starts.
     GraphRunError
         When the run did not finish (a node died, failed, timed out, or a stop signal); the
         bag, and the summary and histories of the steps done, are still written.
 
     """
-    from . import runtime
-    from ..core.histories import write_histories
-    from ..core.runner import write_summary
-
     started = time.perf_counter()
     scenario_items, node_items, graph_config = split_overrides(overrides)
     loaded = load_scenario(scenario, scenario_items)
+    namespace = normalize_namespace(namespace)
     name = str(Path(scenario).resolve()) if Path(scenario).suffix in ('.yaml', '.yml') \
         else scenario
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
+    out_key = hashlib.sha256(str(out_dir.resolve()).encode()).hexdigest()[:16]
+    out_lock = lock_file(f'out-{out_key}')
+    if out_lock is None:
+        raise GraphRunError(f'aeroassist run: another run is writing to {out_dir}: choose '
+                            'another --out')
+    saved = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE')}
+    try:
+        claim = claim_run(namespace)
+    except DomainBusy as error:
+        out_lock.close()
+        raise GraphRunError(f'aeroassist run: {error}') from None
+    try:
+        return _run_claimed(loaded, name, out_dir, scenario_items, node_items, graph_config,
+                            overrides, namespace, claim, started, quiet)
+    finally:
+        claim.release()
+        out_lock.close()
+        for key, value in saved.items():  # the free domain was this run's only
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+
+
+def _run_claimed(loaded: Scenario, name: str, out_dir: Path, scenario_items: list[str],
+                 node_items: dict[str, dict[str, Any]], graph_config: GraphConfig,
+                 overrides: Sequence[str] | None, namespace: str, claim: Any, started: float,
+                 quiet: bool) -> dict[str, Any]:
+    """Run the graph once its domain and output folder are held (see :func:`run_graph`)."""
+    from . import runtime
+    from ..core.histories import write_histories
+    from ..core.runner import write_summary
+
     bag_dir = out_dir / 'bag'
     echo = None if quiet else sys.stderr
 
@@ -306,16 +379,21 @@ def run_graph(scenario: str, out: str | os.PathLike[str], overrides: Sequence[st
                                encoding='utf-8')
     env_log = os.environ.setdefault('ROS_LOG_DIR', str((out_dir / 'ros-log').resolve()))
     os.environ.update(dds_environment())  # the children inherit it; so does our own node
-    children = graph_children(bag_dir, parameters_file, loaded)
+    children = graph_children(bag_dir, parameters_file, loaded, namespace)
     supervisor_config = SupervisorConfig(startup_timeout_s=graph_config.startup_timeout_s,
                                          stop_timeout_s=graph_config.stop_timeout_s)
     say(f'{loaded.name}: {loaded.config.description}')
+    chosen = 'a free domain taken for this run' if claim.automatic else 'as set'
     say(f'graph of {len(children)} processes, bag {bag_dir}, log {out_dir / "graph.log"} '
-        f'(ROS_DOMAIN_ID {os.environ.get("ROS_DOMAIN_ID", "0")}, ROS logs {env_log})')
+        f'(ROS_DOMAIN_ID {claim.domain}, {chosen}; namespace {namespace or "/"}; ROS logs '
+        f'{env_log})')
+    say(f'to watch it: ROS_DOMAIN_ID={claim.domain} ros2 topic echo '
+        f'{namespace}/state/odometry' + (
+            ' (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)' if claim.automatic else ''))
     log = open(out_dir / 'graph.log', 'w', encoding='utf-8')
     sink = _Sink(log, echo)
     try:
-        result, stopped_by = _supervise(children, supervisor_config, sink, runtime)
+        result, stopped_by = _supervise(children, supervisor_config, sink, runtime, namespace)
     finally:
         try:
             log.close()
@@ -323,11 +401,12 @@ def run_graph(scenario: str, out: str | os.PathLike[str], overrides: Sequence[st
             sink.log_error = sink.log_error or error
     say(f'run {"finished" if result.ok else "ended"}: {result.reason}; reading the bag')
     return _conclude(loaded, out_dir, bag_dir, result, stopped_by, started, sink,
-                     write_histories, write_summary, list(overrides or []))
+                     write_histories, write_summary, list(overrides or []),
+                     {'ros_domain_id': claim.domain, 'namespace': namespace or '/'})
 
 
 def _supervise(children: list[ChildSpec], config: SupervisorConfig, sink: _Sink,
-               runtime: Any) -> tuple[RunResult, str | None]:
+               runtime: Any, namespace: str = '') -> tuple[RunResult, str | None]:
     """Run the supervisor with our own SIGINT/SIGTERM handling; (result, stopping signal)."""
     stop = runtime.StopRequest()
     previous = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
@@ -339,7 +418,8 @@ def _supervise(children: list[ChildSpec], config: SupervisorConfig, sink: _Sink,
             own_context = True
         except RuntimeError:
             pass  # rclpy already initialized in this process
-        supervisor = Supervisor(children, config, out=sink, err=sink)  # type: ignore[arg-type]
+        supervisor = Supervisor(children, config, out=sink, err=sink,  # type: ignore[arg-type]
+                                namespace=namespace)
         try:
             result = supervisor.run(stop)
         except KeyboardInterrupt:  # a second SIGINT: do not wait for the orderly stop
@@ -409,6 +489,7 @@ def _optimal_summary(inner: dict[str, Any], planner: Any, start: float, config: 
         'description', 'engine_time_s', 'engine_steps_per_s', 'paper', 'bag', 'bag_messages',
         'bag_complete', 'real_time_factor', 'lockstep_steps_per_s', 'completed', 'run',
         'nodes', 'thrust_mode', 'step_s', 'outputs', 'redundancy')})
+    summary.update({key: inner[key] for key in ('ros_domain_id', 'namespace') if key in inner})
     summary['inverse'] = pass_summary(inner, start, config.duration_s,
                                       scenario.config.inverse.window_dynamic_pressure_Pa,
                                       histories['final_state'])
@@ -419,7 +500,8 @@ def _optimal_summary(inner: dict[str, Any], planner: Any, start: float, config: 
 
 def _conclude(scenario: Scenario, out_dir: Path, bag_dir: Path, result: RunResult,
               stopped_by: str | None, started: float, sink: _Sink, write_histories: Any,
-              write_summary: Any, overrides: list[str]) -> dict[str, Any]:
+              write_summary: Any, overrides: list[str],
+              where: Mapping[str, Any] | None = None) -> dict[str, Any]:
     from ..analysis.histories import read_graph_bag
     from ..core.summary import summarize
 
@@ -431,7 +513,7 @@ def _conclude(scenario: Scenario, out_dir: Path, bag_dir: Path, result: RunResul
         raise GraphRunError(f'aeroassist run: {failure or result.reason}; no bag was written '
                             f'(see {out_dir / "graph.log"})')
     try:
-        graph_bag = read_graph_bag(bag_dir)
+        graph_bag = read_graph_bag(bag_dir, str((where or {}).get('namespace', '')))
     except ValueError as error:
         raise GraphRunError(f'aeroassist run: {failure or "the run gave no steps"}; the bag '
                             f'{bag_dir} has no usable steps ({error}); see '
@@ -471,6 +553,7 @@ def _conclude(scenario: Scenario, out_dir: Path, bag_dir: Path, result: RunResul
         'completed': completed,
         'run': result.reason,
         'nodes': _node_report(result, statuses),
+        **(where or {}),
     }
     summary = summarize(histories, scenario.name, wall_time_s=time.perf_counter() - started,
                         vehicle=scenario.vehicle, saturation=graph_bag.saturation,

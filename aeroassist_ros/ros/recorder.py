@@ -707,6 +707,7 @@ class Recorder:
         self.node = node
         self.writer = writer
         self.config = writer.config
+        self.clock_topic = self._full_name('/clock')
         self.wanted = {self._full_name(t) for t in topics}
         self.record_all = record_all
         self.exclude = [re.compile(e) for e in exclude]
@@ -718,12 +719,13 @@ class Recorder:
         self.log = node.get_logger()
 
     def _full_name(self, topic: str) -> str:
-        return topic if topic.startswith('/') else '/' + topic
+        """Resolve ``topic`` as the node's own publishers would: namespace and remapping."""
+        return str(self.node.resolve_topic_name(topic))
 
     def _selected(self, topic: str) -> bool:
         if topic in self.wanted:
             return True
-        if topic == '/clock' and self.config.time_source in ('sim', 'header'):
+        if topic == self.clock_topic and self.config.time_source in ('sim', 'header'):
             return True
         if not self.record_all:
             return False
@@ -765,7 +767,7 @@ class Recorder:
             hashes = {str(p.topic_type_hash) for p in publishers if p.topic_type == type_name}
             digest = type_hash(type_name) or (hashes.pop() if len(hashes) == 1 else '')
             channel = self.writer.add_topic(topic, type_name, offered, digest)
-            is_clock = topic == '/clock'
+            is_clock = topic == self.clock_topic
             stamped = self.config.time_source == 'header' and leading_stamp(type_name)
 
             def on_message(data: bytes, info: dict[str, Any], channel: int = channel,
@@ -806,11 +808,11 @@ class Recorder:
         count = 0
         batch = self.config.batch_size
         record = self._record
+        taker = self._inbox.taker
         for subscription, channel, is_clock, stamped in self._pairs:
-            take = subscription.handle.take_message
-            msg_type = subscription.msg_type
+            take = taker(subscription)
             for _ in range(batch):
-                taken = take(msg_type, True)
+                taken = take()
                 if taken is None:
                     break
                 record(channel, is_clock, taken[0], taken[1], stamped)

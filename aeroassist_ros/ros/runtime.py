@@ -265,6 +265,13 @@ class Inbox:
         """
         return subscription.handle.take_message(subscription.msg_type, subscription.raw)
 
+    @staticmethod
+    def taker(subscription: Subscription) -> Callable[[], tuple[Any, Any] | None]:
+        """Return a function that does :meth:`take` of ``subscription`` (for tight loops)."""
+        take = subscription.handle.take_message
+        msg_type, raw = subscription.msg_type, subscription.raw
+        return lambda: take(msg_type, raw)  # type: ignore[no-any-return]
+
     def destroy(self) -> None:
         """Release the wait set and the guard condition."""
         self._destroyed = True

@@ -80,11 +80,17 @@ class SupervisorConfig(Config):
 
 @dataclasses.dataclass(frozen=True)
 class ReadySpec:
-    """When a child counts as ready: its node is in the graph with these endpoints."""
+    """
+    When a child counts as ready: its node is in the graph with these endpoints.
+
+    ``namespace`` is the node's (``/`` for the root); topic names are absolute (fully
+    qualified), so two runs in different namespaces of one domain are told apart.
+    """
 
     node: str
     publishes: tuple[str, ...] = ()
     subscribes: tuple[str, ...] = ()
+    namespace: str = '/'
 
 
 @dataclasses.dataclass(frozen=True)
@@ -208,11 +214,14 @@ class Supervisor:
         Timeouts.
     out, err
         Where the children's stdout and stderr lines (and the supervisor's messages) go.
+    namespace
+        Namespace of the supervisor's own node (the one that watches the graph).
 
     """
 
     def __init__(self, children: Sequence[ChildSpec], config: SupervisorConfig | None = None,
-                 *, out: IO[str] | None = None, err: IO[str] | None = None) -> None:
+                 *, out: IO[str] | None = None, err: IO[str] | None = None,
+                 namespace: str = '') -> None:
         names = [c.name for c in children]
         if len(set(names)) != len(names):
             raise ConfigError(f'child names must be unique: {names}')
@@ -227,6 +236,7 @@ class Supervisor:
         self._lock = threading.Lock()
         self._children: list[_Child] = []
         self._node: Any = None
+        self._namespace = namespace
 
     def say(self, text: str) -> None:
         """Print a supervisor message."""
@@ -239,23 +249,28 @@ class Supervisor:
     def _graph_node(self) -> Any:
         if self._node is None:
             from rclpy.node import Node
-            self._node = Node('supervisor', start_parameter_services=False)
+            self._node = Node('supervisor', namespace=self._namespace,
+                              start_parameter_services=False)
         return self._node
 
     def missing(self, ready: ReadySpec) -> list[str]:
         """List what the ROS graph still lacks for ``ready`` to hold (empty when ready)."""
         node = self._graph_node()
-        if ready.node not in {n for n, _ in node.get_node_names_and_namespaces()}:
-            return [f'node {ready.node} not in the graph']
+        namespace = ready.namespace or '/'
+        full = f'{namespace.rstrip("/")}/{ready.node}'
+        if (ready.node, namespace) not in set(node.get_node_names_and_namespaces()):
+            return [f'node {full} not in the graph']
+
+        def ours(info: Any) -> bool:
+            return bool(info.node_name == ready.node and info.node_namespace == namespace)
+
         out = []
         for topic in ready.publishes:
-            if not any(i.node_name == ready.node
-                       for i in node.get_publishers_info_by_topic(topic)):
-                out.append(f'{ready.node} does not publish {topic} yet')
+            if not any(ours(i) for i in node.get_publishers_info_by_topic(topic)):
+                out.append(f'{full} does not publish {topic} yet')
         for topic in ready.subscribes:
-            if not any(i.node_name == ready.node
-                       for i in node.get_subscriptions_info_by_topic(topic)):
-                out.append(f'{ready.node} does not subscribe to {topic} yet')
+            if not any(ours(i) for i in node.get_subscriptions_info_by_topic(topic)):
+                out.append(f'{full} does not subscribe to {topic} yet')
         return out
 
     # -- the run --------------------------------------------------------------------------------
@@ -400,7 +415,7 @@ def load_run(path: str | os.PathLike[str]) -> list[ChildSpec]:
         ready = entry.get('ready')
         spec_ready = None if ready is None else ReadySpec(
             str(ready['node']), tuple(ready.get('publishes', ())),
-            tuple(ready.get('subscribes', ())))
+            tuple(ready.get('subscribes', ())), str(ready.get('namespace', '/')))
         env = tuple((str(k), str(v)) for k, v in (entry.get('env') or {}).items())
         children.append(ChildSpec(str(entry['name']), argv, str(entry.get('role', 'node')),
                                   spec_ready, env))

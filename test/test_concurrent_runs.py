@@ -1,0 +1,182 @@
+# Copyright 2026 aeroassist_ros maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The command works by itself and runs never collide.
+
+- ``aeroassist`` and the node executables of the virtual environment run with nothing exported
+  (no ``AMENT_PREFIX_PATH``, ``RMW_IMPLEMENTATION``, ``ROS_DOMAIN_ID``): they set up what rclpy
+  needs from their own interpreter (:func:`aeroassist_ros.ros.ros_environment`).
+- Three graph runs started together in the default environment each give the histories of the
+  same run alone, bit for bit (each takes a free ROS domain, :mod:`aeroassist_ros.ros.isolation`).
+- A second run in a domain and namespace that a run holds is refused with a one-line error.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+import subprocess
+import sys
+import tempfile
+
+from aeroassist_ros.core.histories import read_histories
+from aeroassist_ros.ros import ros_environment
+from aeroassist_ros.ros.isolation import claim_run, DomainBusy
+import numpy as np
+import pytest
+
+BIN = Path(sys.executable).parent
+SHORT = ('--set', 'inverse.duration_s=3')
+#: What a new shell on the machine does not have (the test session sets some of them).
+UNSET = ('AMENT_PREFIX_PATH', 'RMW_IMPLEMENTATION', 'ROS_DOMAIN_ID',
+         'ROS_AUTOMATIC_DISCOVERY_RANGE', 'AEROASSIST_GRAPH_EXECUTABLES',
+         'FASTDDS_DEFAULT_PROFILES_FILE', 'LD_LIBRARY_PATH', 'PYTHONPATH',
+         '_ROS_WHEELS_BOOTSTRAP_COMPLETE')
+
+
+def _default_environment(**extra: str) -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items() if k not in UNSET}
+    env.update(extra)
+    return env
+
+
+def _start(out: Path, env: dict[str, str], *args: str) -> subprocess.Popen[str]:
+    return subprocess.Popen([str(BIN / 'aeroassist'), 'run', 'case1', *SHORT, '--out', str(out),
+                             '--quiet', '--no-report', *args], env=env, text=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+
+
+def _finish(proc: subprocess.Popen[str], timeout: float = 300) -> str:
+    try:
+        output, _ = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        output, _ = proc.communicate()
+        pytest.fail(f'run did not finish in {timeout} s: {output}')
+    assert proc.returncode == 0, output
+    return output
+
+
+def _assert_same_histories(a: Path, b: Path) -> None:
+    first, second = read_histories(a / 'histories.npz'), read_histories(b / 'histories.npz')
+    assert set(first) == set(second)
+    assert first['t'].size == 30
+    for key in first:
+        np.testing.assert_array_equal(first[key], second[key], err_msg=key)
+
+
+def test_ros_environment_puts_the_interpreter_prefix_first(tmp_path):
+    prefix = tmp_path / 'venv'
+    (prefix / 'share' / 'ament_index').mkdir(parents=True)
+    env: dict[str, str] = {}
+    assert ros_environment(env, str(prefix)) == {'AMENT_PREFIX_PATH': str(prefix)}
+    env = {'AMENT_PREFIX_PATH': f'/opt/ros/jazzy{os.pathsep}{prefix}'}
+    ros_environment(env, str(prefix))
+    assert env['AMENT_PREFIX_PATH'] == f'{prefix}{os.pathsep}/opt/ros/jazzy'
+    assert ros_environment(env, str(prefix)) == {}  # already first
+    assert ros_environment({}, str(tmp_path)) == {}  # not an ament prefix
+
+
+@pytest.mark.ros
+def test_the_venv_executables_need_nothing_exported(tmp_path, private_domain):
+    """`.venv/bin/aeroassist run` with the venv's node executables, in a bare environment."""
+    env = _default_environment(AEROASSIST_GRAPH_EXECUTABLES=str(BIN), **private_domain)
+    output = _finish(_start(tmp_path / 'run', env))
+    assert 'AMENT_PREFIX_PATH' not in output
+    assert (tmp_path / 'run' / 'histories.npz').is_file()
+
+
+@pytest.mark.ros
+@pytest.mark.slow
+def test_three_runs_started_together_each_equal_the_run_alone(tmp_path):
+    env = _default_environment()
+    _finish(_start(tmp_path / 'alone', env))
+    together = [_start(tmp_path / f'run{i}', env) for i in range(3)]
+    outputs = [_finish(proc) for proc in together]
+    assert len(outputs) == 3
+    for i in range(3):
+        _assert_same_histories(tmp_path / 'alone', tmp_path / f'run{i}')
+    summaries = [json.loads((tmp_path / f'run{i}' / 'summary.json').read_text())
+                 for i in range(3)]
+    assert len({s['ros_domain_id'] for s in summaries}) == 3
+
+
+def test_a_held_domain_and_namespace_is_refused_and_a_free_one_taken(monkeypatch, tmp_path):
+    monkeypatch.setattr(tempfile, 'tempdir', str(tmp_path))  # lock files of this test only
+    env = {'ROS_DOMAIN_ID': '77'}
+    first = claim_run('/isolation_test', env)
+    try:
+        with pytest.raises(DomainBusy, match='ROS_DOMAIN_ID 77 in namespace /isolation_test'):
+            claim_run('/isolation_test', dict(env))
+        other = claim_run('/isolation_test_2', dict(env))  # another namespace: side by side
+        other.release()
+    finally:
+        first.release()
+    again = claim_run('/isolation_test', dict(env))
+    again.release()
+    auto: dict[str, str] = {}
+    held = claim_run('', auto, candidates=[78, 79])
+    try:
+        assert auto['ROS_DOMAIN_ID'] in ('78', '79')
+        assert auto['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
+        second: dict[str, str] = {}
+        both = claim_run('', second, candidates=[78, 79])
+        assert {auto['ROS_DOMAIN_ID'], second['ROS_DOMAIN_ID']} == {'78', '79'}
+        with pytest.raises(DomainBusy, match='no free ROS domain'):
+            claim_run('', {}, candidates=[78, 79])
+        both.release()
+    finally:
+        held.release()
+
+
+def test_the_recorder_resolves_its_topics_in_its_namespace(tmp_path):
+    """Relative names and remapped ones resolve as the node's own publishers' would."""
+    import rclpy
+    from rclpy.node import Node
+    from aeroassist_ros.ros.recorder import BagWriter, Recorder
+
+    ros_environment()
+    context = rclpy.context.Context()
+    rclpy.init(args=['--ros-args', '-r', '__ns:=/sc1', '-r', '/clock:=/sc1/clock'],
+               context=context)
+    try:
+        node = Node('recorder', context=context)
+        writer = BagWriter(tmp_path / 'bag')
+        recorder = Recorder(node, writer, topics=['state/vector', '/clock', '/other/x'])
+        assert recorder.wanted == {'/sc1/state/vector', '/sc1/clock', '/other/x'}
+        assert recorder.clock_topic == '/sc1/clock'
+        writer.close()
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=context)
+
+
+@pytest.mark.ros
+@pytest.mark.slow
+def test_two_namespaced_graphs_side_by_side_in_one_domain_record_every_topic(
+        tmp_path, private_domain):
+    from aeroassist_ros.analysis.reader import BagReader
+    from aeroassist_ros.core.runner import run_scenario
+    from aeroassist_ros.ros.contract import recorded_topics
+
+    env = dict(os.environ, **private_domain)
+    runs = {ns: _start(tmp_path / ns, env, '--namespace', ns) for ns in ('sc1', 'sc2')}
+    for proc in runs.values():
+        _finish(proc)
+    run_scenario('case1', tmp_path / 'core', [SHORT[1]])
+    for ns in runs:
+        _assert_same_histories(tmp_path / 'core', tmp_path / ns)
+        summary = json.loads((tmp_path / ns / 'summary.json').read_text())
+        assert summary['namespace'] == f'/{ns}' and summary['completed'] is True
+        assert summary['ros_domain_id'] == int(private_domain['ROS_DOMAIN_ID'])
+        with BagReader(tmp_path / ns / 'bag') as reader:
+            counts = {topic: info.message_count for topic, info in reader.topics.items()}
+        expected = {t.replace('/clock', f'/{ns}/clock') for t in recorded_topics(f'/{ns}')}
+        # every topic of the graph in its namespace (guidance/path: optimal scenarios only)
+        assert set(counts) == expected - {f'/{ns}/guidance/path'}
+        for topic in ('state/vector', 'clock', 'state/odometry', 'state/navsat',
+                      'state/flight'):
+            assert counts[f'/{ns}/{topic}'] == 31, topic
+        for topic in ('controls', 'guidance/commands'):
+            assert counts[f'/{ns}/{topic}'] == 30, topic
