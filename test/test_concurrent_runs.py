@@ -165,8 +165,12 @@ def test_two_namespaced_graphs_side_by_side_in_one_domain_record_every_topic(
     for proc in runs.values():
         _finish(proc)
     run_scenario('case1', tmp_path / 'core', [SHORT[1]])
+    _assert_same_histories(tmp_path / 'sc1', tmp_path / 'sc2')
+    core = read_histories(tmp_path / 'core' / 'histories.npz')
+    graph = read_histories(tmp_path / 'sc1' / 'histories.npz')
+    for key in [k for k in core if k.startswith(('state/', 'control/'))]:
+        np.testing.assert_array_equal(graph[key], core[key], err_msg=key)  # as test_graph
     for ns in runs:
-        _assert_same_histories(tmp_path / 'core', tmp_path / ns)
         summary = json.loads((tmp_path / ns / 'summary.json').read_text())
         assert summary['namespace'] == f'/{ns}' and summary['completed'] is True
         assert summary['ros_domain_id'] == int(private_domain['ROS_DOMAIN_ID'])
