@@ -19,6 +19,7 @@ from pathlib import Path
 import subprocess
 import sys
 import tempfile
+import time
 
 from aeroassist_ros.core.histories import read_histories
 from aeroassist_ros.ros import ros_environment
@@ -184,3 +185,46 @@ def test_two_namespaced_graphs_side_by_side_in_one_domain_record_every_topic(
             assert counts[f'/{ns}/{topic}'] == 31, topic
         for topic in ('controls', 'guidance/commands'):
             assert counts[f'/{ns}/{topic}'] == 30, topic
+
+
+@pytest.mark.ros
+def test_every_graph_node_reports_on_diagnostics(tmp_path, private_domain):
+    """REP-107: /diagnostics carries each node's status, named by its fully qualified name."""
+    import threading
+
+    from diagnostic_msgs.msg import DiagnosticArray
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from aeroassist_ros.ros.contract import diagnostics_qos
+
+    ros_environment()
+    context = rclpy.context.Context()
+    rclpy.init(context=context, domain_id=int(private_domain['ROS_DOMAIN_ID']))
+    seen: dict[str, set[int]] = {}
+    try:
+        node = Node('diagnostics_monitor', context=context)
+        node.create_subscription(
+            DiagnosticArray, '/diagnostics',
+            lambda msg: [seen.setdefault(s.name, set()).add(s.level[0]) for s in msg.status],
+            diagnostics_qos())
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        done = threading.Event()
+        spinner = threading.Thread(target=lambda: [executor.spin_once(timeout_sec=0.05)
+                                                   for _ in iter(done.is_set, True)])
+        spinner.start()
+        try:
+            _finish(_start(tmp_path / 'run', dict(os.environ, **private_domain),
+                           '--namespace', 'diag'))
+            deadline = time.monotonic() + 5.0
+            while len(seen) < 3 and time.monotonic() < deadline:
+                time.sleep(0.05)
+        finally:
+            done.set()
+            spinner.join()
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=context)
+    for name in ('trajectory_planner', 'inverse_simulation', 'dynamics'):
+        assert 0 in seen.get(f'/diag/{name}', set()), seen  # level OK at least once

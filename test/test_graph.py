@@ -196,9 +196,16 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
         flight = by_topic['/state/flight'][stamp]
         values = dict(zip(flight.name, flight.position))
         navsat = by_topic['/state/navsat'][stamp]
-        assert navsat.latitude == pytest.approx(np.degrees(values['latitude']), abs=1e-12)
+        # NavSatFix is WGS-84 geodetic (the closed-form inverse gives the ECEF position back);
+        # state/flight keeps the spherical Earth's geocentric values (same longitude).
+        from aeroassist_ros.ros.convert import ecef_from_geodetic
+        np.testing.assert_allclose(ecef_from_geodetic(np.radians(navsat.latitude),
+                                                      np.radians(navsat.longitude),
+                                                      navsat.altitude), x[0:3], rtol=0, atol=1e-6)
         assert navsat.longitude == pytest.approx(np.degrees(values['longitude']), abs=1e-12)
-        assert navsat.altitude == values['altitude']
+        assert values['latitude'] == pytest.approx(np.arctan2(x[2], np.hypot(x[0], x[1])),
+                                                   abs=1e-12)
+        assert values['altitude'] == pytest.approx(np.linalg.norm(x[0:3]) - 6371e3, abs=1e-6)
         assert values['speed'] == pytest.approx(np.linalg.norm(x[3:6]), rel=1e-12)
 
 

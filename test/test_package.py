@@ -134,3 +134,49 @@ def test_pip_install_puts_data_files_and_scripts_in_the_prefix(tmp_path):
     assert (target / 'share' / 'ament_index' / 'resource_index' / 'packages' / PACKAGE).is_file()
     assert any((share / 'config' / 'vehicles').glob('*.yaml'))
 
+
+#: Python libraries imported by the package -> their rosdep key (rosdistro rosdep/python.yaml
+#: and base.yaml), None for a library without one (the README gives its pip line).
+PYTHON_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'python3-yaml',
+               'matplotlib': 'python3-matplotlib', 'tqdm': 'python3-tqdm',
+               'casadi': 'casadi-pip', 'mcap': 'mcap-ros2-support',
+               'mcap_ros2': 'mcap-ros2-support', 'ussa1976': None}
+#: Optional libraries, imported only by a function that says how to install them.
+OPTIONAL = {'pandas'}
+#: ROS packages that are not installed from PyPI here (ros2launch), imported by the launch file.
+LAUNCH_PACKAGES = {'launch', 'launch_ros'}
+
+
+def _imported_modules() -> set[str]:
+    import ast
+    names: set[str] = set()
+    for path in [*(ROOT / PACKAGE).rglob('*.py'), *(ROOT / 'launch').rglob('*.py')]:
+        for node in ast.walk(ast.parse(path.read_text(encoding='utf-8'))):
+            if isinstance(node, ast.Import):
+                names.update(alias.name.split('.')[0] for alias in node.names)
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names.add(node.module.split('.')[0])
+    return names - {PACKAGE}
+
+
+def test_package_xml_declares_every_imported_ros_package_and_no_other():
+    """The exec dependencies are the ROS packages imported, and rosdep keys of the libraries."""
+    index = Path(sys.prefix) / 'share' / 'ament_index' / 'resource_index' / 'packages'
+    imported = _imported_modules()
+    ros_imported = {n for n in imported if (index / n).is_file()} | (imported & LAUNCH_PACKAGES)
+    assert {'rclpy', 'std_msgs', 'rcl_interfaces', 'builtin_interfaces'} <= ros_imported
+    package = parse_package(str(ROOT / 'package.xml'))
+    declared = {d.name for d in package.exec_depends}
+    keys = {key for key in PYTHON_KEYS.values() if key}
+    declared_ros = declared - keys
+    assert declared_ros == ros_imported, (
+        f'declared, not imported: {sorted(declared_ros - ros_imported)}; imported, not '
+        f'declared: {sorted(ros_imported - declared_ros)}')
+    libraries = {n for n in imported - ros_imported if n in PYTHON_KEYS}
+    assert {PYTHON_KEYS[n] for n in libraries if PYTHON_KEYS[n]} == declared & keys
+    unknown = {n for n in imported - ros_imported - set(PYTHON_KEYS) - OPTIONAL
+               if n not in sys.stdlib_module_names and n != '__future__'}
+    assert not unknown, f'imports without a dependency in package.xml: {sorted(unknown)}'
+    readme = (ROOT / 'README.md').read_text(encoding='utf-8')
+    for name in (n for n in libraries if PYTHON_KEYS[n] is None):
+        assert f'pip install {name}' in readme, f'README gives no pip line for {name}'

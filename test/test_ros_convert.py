@@ -369,3 +369,33 @@ def test_stamp_of_cdr_ignores_the_encapsulation_options():
     # The options (bytes 2-3) carry the end padding; the stamp stays at offset 4.
     data = b'\x00\x01\x00\x03' + (5).to_bytes(4, 'little') + (6).to_bytes(4, 'little') + bytes(3)
     assert cv.stamp_of_cdr(data) == 5 * cv.NS_PER_S + 6
+
+
+def test_wgs84_geodetic_of_a_published_ecef_position():
+    """The ecef2geodetic example of MathWorks' Mapping Toolbox: (4201000, 172460, 4780100) m."""
+    lat, lon, h = cv.geodetic_from_ecef([4201000.0, 172460.0, 4780100.0])
+    assert math.degrees(lat) == pytest.approx(48.8562, abs=5e-5)
+    assert math.degrees(lon) == pytest.approx(2.3508, abs=5e-5)
+    assert h == pytest.approx(67.3700, abs=5e-4)
+
+
+def test_wgs84_geodetic_analytic_points_and_round_trips():
+    a, f = 6378137.0, 1.0 / 298.257223563  # NIMA TR8350.2 table 3.1
+    b = a * (1.0 - f)
+    assert cv.geodetic_from_ecef([a + 80e3, 0.0, 0.0]) == pytest.approx((0.0, 0.0, 80e3))
+    lat, lon, h = cv.geodetic_from_ecef([0.0, 0.0, -(b + 100e3)])  # south pole
+    assert (lat, h) == pytest.approx((-math.pi / 2, 100e3), abs=1e-6)
+    lat, _, h = cv.geodetic_from_ecef([0.0, a + 1.0, 0.0])
+    assert (lat, h) == pytest.approx((0.0, 1.0))
+    # On the 6371 km sphere the geodetic height is not the spherical altitude: at the equator
+    # the ellipsoid is 7137 m above the sphere (the NavSatFix error this conversion removes).
+    assert cv.geodetic_from_ecef([6371e3 + 80e3, 0.0, 0.0])[2] == pytest.approx(80e3 - 7137.0)
+    for lat0, lon0, h0 in [(0.3, -2.1, 81e3), (-1.2, 3.1, 120e3), (1.5707, 0.2, 75e3),
+                           (0.0, 0.0, -500.0), (0.7, 1.0, 400e3)]:
+        r = cv.ecef_from_geodetic(lat0, lon0, h0)
+        lat, lon, h = cv.geodetic_from_ecef(r)
+        assert (lat, lon) == pytest.approx((lat0, lon0), abs=1e-13)
+        assert h == pytest.approx(h0, abs=1e-6)
+        np.testing.assert_allclose(cv.ecef_from_geodetic(lat, lon, h), r, rtol=0, atol=1e-6)
+    with pytest.raises(ValueError, match='r_E_m'):
+        cv.geodetic_from_ecef([math.nan, 0.0, 0.0])

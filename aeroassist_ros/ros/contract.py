@@ -30,7 +30,7 @@ from ..core.eom.rigid_body import RIGID_BODY_CONTROLS, RIGID_BODY_STATES
 __all__ = ['NODES', 'Topic', 'TOPICS', 'STATE_VECTOR_NAMES', 'control_names',
            'FLIGHT_EXTRA_NAMES', 'SATURATION_LIMITS', 'PLAN_JOINTS', 'PLAN_REQUIRED',
            'PLAN_SCALE', 'plan_to_joints', 'plan_from_joints', 'stream_qos',
-           'latched_qos', 'recorded_topics']
+           'latched_qos', 'recorded_topics', 'DIAGNOSTICS', 'diagnostics_qos']
 
 #: The graph's nodes (ROS node names), in start order; the executable of each is its name.
 NODES = ('recorder', 'trajectory_planner', 'inverse_simulation', 'dynamics')
@@ -59,7 +59,7 @@ TOPICS: dict[str, Topic] = {t.name: t for t in (
     Topic('state/odometry', 'nav_msgs/msg/Odometry', 'stream', 'dynamics',
           'pose of base_link (body FLU) in earth (ECEF), Earth-relative twist in base_link'),
     Topic('state/navsat', 'sensor_msgs/msg/NavSatFix', 'stream', 'dynamics',
-          'geocentric latitude, longitude (deg) and altitude over the sphere (m)'),
+          'WGS-84 geodetic latitude, longitude (deg) and ellipsoidal height (m) of r_BE_E'),
     Topic('state/flight', 'sensor_msgs/msg/JointState', 'stream', 'dynamics',
           'every rigid-body model output (SI, rad) plus heat_rate W/m^2 and wall_temperature K'),
     Topic('guidance/profile', 'trajectory_msgs/msg/JointTrajectory', 'latched',
@@ -73,6 +73,12 @@ TOPICS: dict[str, Topic] = {t.name: t for t in (
     Topic('status', 'diagnostic_msgs/msg/DiagnosticArray', 'stream', 'every node',
           'one DiagnosticStatus per message, named after the node: level, message, values'),
 )}
+
+#: The REP-107 diagnostics topic: every graph node publishes its status there too (absolute,
+#: whatever the namespace, status named after the node's fully qualified name), for
+#: rqt_robot_monitor and the diagnostic aggregator. Not recorded: ``status`` holds the same.
+DIAGNOSTICS = Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'diagnostics',
+                    'every node', 'the status of status, for diagnostic tools (REP-107)')
 
 #: Names of ``state/vector`` (and ``initial_state``): the rigid-body states, the pulse train's
 #: impulse beyond the mean thrust [N s] and the step index k.
@@ -146,6 +152,13 @@ def latched_qos() -> QoSProfile:
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def diagnostics_qos() -> QoSProfile:
+    """Return the QoS of ``/diagnostics``: reliable, volatile, keep-last 10 (never waits)."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
 
 
 def recorded_topics(namespace: str = '') -> list[str]:

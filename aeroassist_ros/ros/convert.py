@@ -30,10 +30,11 @@ Messages (DESIGN.md section 2, "Messages")
     - vehicle state -> ``nav_msgs/Odometry``: pose of body FLU in ECEF (``r_BE_E`` in m), twist
       of body FLU relative to ECEF in body FLU axes (Earth-relative velocity, angular velocity
       relative to the Earth);
-    - latitude, longitude, altitude -> ``sensor_msgs/NavSatFix`` (degrees, metres). The fix is on
-      the package's spherical Earth (radius ``EARTH_RADIUS_M``, geocentric latitude, altitude
-      above the sphere), whereas NavSatFix nominally means WGS-84: consumers that need WGS-84
-      must convert;
+    - ECEF position -> WGS-84 geodetic latitude, longitude, ellipsoidal height
+      (:func:`geodetic_from_ecef`, and its inverse :func:`ecef_from_geodetic`) ->
+      ``sensor_msgs/NavSatFix`` (degrees, metres), what NavSatFix means; the package's own
+      outputs stay on its spherical Earth (geocentric latitude, altitude above the sphere, in
+      ``state/flight``);
     - planned positions -> ``nav_msgs/Path`` of ECEF poses;
     - a node's status (level, message, named values) <-> ``diagnostic_msgs/DiagnosticArray``
       with one ``DiagnosticStatus`` named after the node; values are text (floats with 17
@@ -76,7 +77,8 @@ __all__ = [
     'NamedVector', 'joint_state_from_named', 'named_from_joint_state', 'vector_from_joint_state',
     'ProfileSeries', 'joint_trajectory_from_profile', 'profile_from_joint_trajectory',
     'VehicleState', 'odometry_from_state', 'state_from_odometry',
-    'navsat_from_position', 'position_from_navsat',
+    'navsat_from_position', 'position_from_navsat', 'geodetic_from_ecef',
+    'ecef_from_geodetic', 'WGS84_A_M', 'WGS84_F', 'WGS84_E2',
     'stamp_of_cdr', 'FixedLayoutCodec', 'JointStateCodec', 'joint_state_codec', 'clock_codec',
     'ODOMETRY_VALUES', 'odometry_values', 'odometry_values_of_state', 'odometry_codec',
     'NAVSAT_VALUES', 'navsat_values', 'navsat_codec',
@@ -853,14 +855,73 @@ def state_from_odometry(msg: Odometry, *,
 def navsat_from_position(t_s: float, latitude_rad: float, longitude_rad: float,
                          altitude_m: float, *, frame_id: str = BODY_FRAME) -> NavSatFix:
     """
-    ``sensor_msgs/NavSatFix`` of a position on the spherical Earth (see the module notes).
+    ``sensor_msgs/NavSatFix`` of a position given by latitude, longitude and altitude.
 
     Latitude and longitude are converted from radians to the message's degrees; the altitude
-    is above the sphere [m]. Status ``STATUS_FIX``, covariance type unknown (simulation truth).
+    is in metres. The graph gives it WGS-84 geodetic values (:func:`geodetic_from_ecef`), as
+    NavSatFix means. Status ``STATUS_FIX``, covariance type unknown (simulation truth).
     """
     msg = _navsat_message(navsat_values(latitude_rad, longitude_rad, altitude_m), frame_id)
     msg.header.stamp = time_from_seconds(t_s)
     return msg
+
+
+#: WGS-84 ellipsoid (NIMA TR8350.2, 3rd ed., 2000, table 3.1): semi-major axis [m] and
+#: flattening [1]; the first eccentricity squared follows.
+WGS84_A_M = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+WGS84_E2 = WGS84_F * (2.0 - WGS84_F)
+
+
+def geodetic_from_ecef(r_E_m: Any) -> tuple[float, float, float]:
+    """
+    WGS-84 geodetic latitude, longitude [rad] and ellipsoidal height [m] of an ECEF position.
+
+    What a ``sensor_msgs/NavSatFix`` means (REP-145 / the message's definition). The package's
+    own flight outputs stay on its spherical Earth (``state/flight``); this is only the
+    message's view of the same ECEF position ``r_BE_E``.
+
+    Parameters
+    ----------
+    r_E_m
+        Position in ECEF (WGS-84 axes) [m], three components.
+
+    Returns
+    -------
+    tuple
+        ``(latitude_rad, longitude_rad, height_m)``.
+
+    Notes
+    -----
+    Fixed-point iteration on the latitude, ``tan(phi) = z / (p (1 - e^2 N / (N + h)))`` with
+    ``h = p cos(phi) + z sin(phi) - a^2 / N`` (exact for any latitude, poles included); from the
+    geocentric start it converges to 1e-15 rad within six iterations for heights from the
+    centre's neighbourhood to far beyond low orbits (Bowring 1976, Survey Review 23(181)).
+
+    """
+    x, y, z = (_finite_scalar(float(v), 'r_E_m') for v in r_E_m)
+    p = math.hypot(x, y)
+    longitude = math.atan2(y, x)
+    latitude = math.atan2(z, p * (1.0 - WGS84_E2))
+    height = 0.0
+    for _ in range(8):
+        sin_lat = math.sin(latitude)
+        n = WGS84_A_M / math.sqrt(1.0 - WGS84_E2 * sin_lat * sin_lat)
+        height = p * math.cos(latitude) + z * sin_lat - WGS84_A_M * WGS84_A_M / n
+        new = math.atan2(z, p * (1.0 - WGS84_E2 * n / (n + height)))
+        if new == latitude:
+            break
+        latitude = new
+    return latitude, longitude, height
+
+
+def ecef_from_geodetic(latitude_rad: float, longitude_rad: float, height_m: float) -> np.ndarray:
+    """ECEF position [m] of WGS-84 geodetic coordinates (the inverse of geodetic_from_ecef)."""
+    sin_lat = math.sin(latitude_rad)
+    n = WGS84_A_M / math.sqrt(1.0 - WGS84_E2 * sin_lat * sin_lat)
+    return np.array([(n + height_m) * math.cos(latitude_rad) * math.cos(longitude_rad),
+                     (n + height_m) * math.cos(latitude_rad) * math.sin(longitude_rad),
+                     (n * (1.0 - WGS84_E2) + height_m) * sin_lat])
 
 
 #: Number of float64 values of a ``sensor_msgs/NavSatFix``.

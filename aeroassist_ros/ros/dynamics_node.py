@@ -127,8 +127,10 @@ class StateViews:
         flight = self._flight.encode(t_ns, values)
         odometry = self._odometry.encode(t_ns, convert.odometry_values_of_state(
             x, earth_rate_rad_s=self._earth_rate))
+        # NavSatFix: WGS-84 geodetic coordinates of the ECEF position (state/flight keeps the
+        # spherical Earth's latitude, longitude and altitude).
         navsat = self._navsat.encode(t_ns, convert.navsat_values(
-            y[i['latitude']], y[i['longitude']], altitude))
+            *convert.geodetic_from_ecef(x[0:3])))
         return flight, odometry, navsat
 
 

@@ -18,7 +18,10 @@ Status (``status``, diagnostic_msgs/DiagnosticArray): one ``DiagnosticStatus`` n
 node, with level ``OK``/``WARN``/``ERROR``, a message and values; published when something
 happens and every ``status_period_s`` of wall time, and a last one when the node ends (with the
 reason). Before its first status message a node waits until ``recorder_subscribers`` readers
-(the recorders) are matched, so that a bag holds every status published.
+(the recorders) are matched, so that a bag holds every status published. The same status
+goes to ``/diagnostics`` (REP-107; keep-last, absolute whatever the namespace), named after
+the node's fully qualified name (``/dynamics``, ``/sc1/dynamics``), for rqt_robot_monitor and
+the diagnostic aggregator.
 
 Exit codes: 0 done (for the planner and the inverse simulation also: stopped by a signal),
 1 failure during the run (a core error, a bad message), 2 bad configuration (parameter,
@@ -38,7 +41,7 @@ import traceback
 from typing import Any
 
 from . import runtime
-from .contract import latched_qos, stream_qos, TOPICS
+from .contract import DIAGNOSTICS, diagnostics_qos, latched_qos, stream_qos, TOPICS
 from .convert import diagnostic_array_from_status
 from .lockstep import LockstepConfig, LockstepError
 from ..core.params import Config, ConfigError, param
@@ -106,6 +109,9 @@ class GraphNode:
         self._executor = SingleThreadedExecutor(context=self.node.context)
         self._executor.add_node(self.node)
         self.status_publisher = self.publisher('status')
+        from diagnostic_msgs.msg import DiagnosticArray
+        self._diagnostics = self.node.create_publisher(DiagnosticArray, DIAGNOSTICS.name,
+                                                       diagnostics_qos())
         self.params = runtime.ConfigParameters(self.node, config_type, dynamic=dynamic)
         self.scenario: Any = None
         self.sim_time_s = 0.0
@@ -182,6 +188,8 @@ class GraphNode:
         msg = diagnostic_array_from_status(self.name, level, message, {**self.values, **counts},
                                            stamp_s=self.sim_time_s)
         self.publish('status', msg)
+        msg.status[0].name = self.node.get_fully_qualified_name()
+        self._diagnostics.publish(msg)  # keep-last: a slow or absent monitor costs nothing
         self._last_status = time.monotonic()
 
     def maybe_report(self, level: str, message: str, **values: Any) -> None:
