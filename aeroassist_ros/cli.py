@@ -18,7 +18,6 @@ import importlib
 import json
 from pathlib import Path
 import sys
-import time
 from typing import Any
 
 from .core.params import ConfigError
@@ -74,14 +73,15 @@ def _plugin(name: str) -> Any:
         raise
 
 
-def _progress(quiet: bool) -> Any:
-    if quiet:
+def _progress(progress: Any) -> Any:
+    """Return the core runner's progress callback ``report(t, duration)`` on ``progress``."""
+    if progress.quiet:
         return None
-    started = time.perf_counter()
 
     def report(t: float, duration: float) -> None:
-        print(f'\r  t = {t:8.1f} / {duration:.0f} s  ({time.perf_counter() - started:5.1f} s '
-              'wall)', end='', file=sys.stderr, flush=True)
+        if progress.phase_name != 'inverse simulation (core)':
+            progress.phase('inverse simulation (core)', total_s=duration)
+        progress.update(t)
     return report
 
 
@@ -108,19 +108,21 @@ def print_summary(summary: dict[str, Any], out: Path) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     from .core.resources import writable_directory
+    from .progress import Progress
     out = writable_directory(args.out)
     if args.vehicle:
         args.overrides = [f'vehicle={args.vehicle}', *args.overrides]
     if args.core_only:
         from .core.runner import run_scenario
         try:
-            summary = run_scenario(args.scenario, out, args.overrides, _progress(args.quiet))
+            with Progress(quiet=args.quiet) as progress:
+                progress.phase('building the engine (a first run compiles it)')
+                summary = run_scenario(args.scenario, out, args.overrides, _progress(progress))
         except OSError as error:  # a full disk or a folder gone under the run
             partial = Path(error.filename) if error.filename else None
             if partial is not None and partial.parent.resolve() == out.resolve():
                 partial.unlink(missing_ok=True)  # no half-written result file
-            print(f'{"" if args.quiet else chr(10)}aeroassist run: cannot write '
-                  f'{error.filename or out}: '
+            print(f'aeroassist run: cannot write {error.filename or out}: '
                   f'{error.strerror or error}', file=sys.stderr)
             return 1
     else:
@@ -131,13 +133,13 @@ def _run(args: argparse.Namespace) -> int:
                              'use --core-only') from None
         summary = graph.run_graph(args.scenario, out, args.overrides, quiet=args.quiet,
                                   namespace=args.namespace)
-    if not args.quiet:
-        print(file=sys.stderr)
     if not args.no_report:
         from .analysis.report import report_for_run_dir
         from .analysis.series import AnalysisError
         try:
-            summary['report'] = str(report_for_run_dir(out, overrides=args.overrides))
+            with Progress(quiet=args.quiet) as progress:
+                progress.phase('writing the report and its figures')
+                summary['report'] = str(report_for_run_dir(out, overrides=args.overrides))
         except AnalysisError as error:
             # The run's files are written; a report that cannot be drawn does not undo them.
             print(f'aeroassist run: no report: {error}', file=sys.stderr)

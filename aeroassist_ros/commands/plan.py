@@ -74,6 +74,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
                              'several (one sweep each, drawn together)')
     parser.add_argument('--no-check', action='store_true',
                         help='skip the re-integration with the independent propagator')
+    parser.add_argument('--quiet', action='store_true', help='no progress output')
     parser.set_defaults(command_run=run)
     return parser
 
@@ -86,6 +87,7 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
     ``propulsive_fraction``, then ``aeroassisted_fraction_<vehicle>`` and
     ``lands_in_target_<vehicle>`` for every vehicle (empty fractions where no plan was found).
     """
+    from ..progress import Progress
     from ..analysis.figures import crossover, figure_sweep, save_figure
     from ..core.params import ConfigError
     from ..core.planner.plane_change import PlaneChangePlanner
@@ -109,7 +111,11 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
     landed: dict[str, list[bool]] = {}
     propulsive = np.full(len(values), np.nan)
     for vehicle in vehicles:
-        results = PlaneChangePlanner(config, vehicle).sweep(values, validate=not args.no_check)
+        with Progress(quiet=args.quiet) as progress:
+            progress.phase(f'{vehicle.name}: planning the sweep '
+                           f'{", ".join(f"{v:g}" for v in values)} deg (IPOPT, continuation)')
+            results = PlaneChangePlanner(config, vehicle).sweep(values,
+                                                                validate=not args.no_check)
         fractions[vehicle.name] = np.array([r.propellant_fraction for r in results])
         landed[vehicle.name] = [bool(r.reintegration is not None and
                                      r.reintegration.lands_in_target and
@@ -149,6 +155,7 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
 
 def run(args: argparse.Namespace) -> int:
     """Plan, check, write ``summary.json`` and ``profiles.npz``, print a summary."""
+    from ..progress import Progress
     from ..core.params import ConfigError
     from ..core.resources import writable_directory
     from ..core.planner.plane_change import (load_plane_change_config, PlaneChangePlanner,
@@ -182,8 +189,11 @@ def run(args: argparse.Namespace) -> int:
         print(f'aeroassist plan: {error}', file=sys.stderr)
         return 2
     planner = PlaneChangePlanner(config, vehicles[0])
+    check = '' if args.no_check else ', then the re-integration check'
     try:
-        result = planner.solve(config.delta_i_deg, validate=not args.no_check)
+        with Progress(quiet=args.quiet) as progress:
+            progress.phase(f'planning the {config.delta_i_deg:g} deg plane change (IPOPT{check})')
+            result = planner.solve(config.delta_i_deg, validate=not args.no_check)
     except (PlaneChangeUnreachable, PlannerError) as error:
         print(f'aeroassist plan: {error}', file=sys.stderr)
         return 3

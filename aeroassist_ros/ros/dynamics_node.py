@@ -273,8 +273,9 @@ def _run(gn: GraphNode) -> int:
 
 def _progress_line(k: int, n_steps: int, dt: float, wall_s: float) -> str:
     rate = k / wall_s if wall_s > 0 else 0.0
+    eta = f', ETA {(n_steps - k) / rate:.0f} s' if rate > 0 else ''
     return (f't = {k * dt:.1f} / {n_steps * dt:.1f} s ({100.0 * k / n_steps:.0f} %), '
-            f'{rate:.0f} steps/s, real-time factor {rate * dt:.1f}')
+            f'{rate:.0f} steps/s, real-time factor {rate * dt:.1f}{eta}')
 
 
 def _values(k: int, dt: float, wall_s: float, timing: _Timing) -> dict[str, Any]:

@@ -242,24 +242,66 @@ def _parameters(scenario: str, scenario_items: list[str],
     return out
 
 
-class _Sink:
-    """Where the run's lines go: ``graph.log`` always, the terminal unless quiet."""
+#: A node's progress line (dynamics_node): ``[dynamics] [INFO] t = 12.3 / 500.0 s (2 %), ...``.
+_PROGRESS_LINE = re.compile(r'\[dynamics\] \[INFO\] t = ([0-9.]+) / ([0-9.]+) s')
+#: A node's routine log line (kept in graph.log only).
+_INFO_LINE = re.compile(r'\[\w+\] \[(INFO|DEBUG)\] ')
 
-    def __init__(self, log: IO[str], echo: IO[str] | None) -> None:
-        self._log, self._echo = log, echo
+
+class _Sink:
+    """
+    Where the run's lines go: every line to ``graph.log``; to the console through ``progress``.
+
+    The console gets the supervisor's lines, the nodes' warnings, errors and other messages,
+    and the progress: the dynamics node's progress lines drive the bar on a terminal, and
+    elsewhere one of them is printed every :data:`~aeroassist_ros.progress.LINE_PERIOD_S`
+    (the first at once). The nodes' routine INFO lines stay in ``graph.log``.
+    """
+
+    def __init__(self, log: IO[str], progress: Any) -> None:
+        self._log, self.progress = log, progress
         self._lock = threading.Lock()
         self.lines: list[str] = []
         #: Why graph.log stopped (a full disk), None while it is written.
         self.log_error: OSError | None = None
+        self._last_progress_line = -float('inf')
 
     def write(self, text: str) -> int:
         with self._lock:
             self._write_log(text)
-            self.lines.extend(text.splitlines())
+            lines = text.splitlines()
+            self.lines.extend(lines)
             del self.lines[:-200]
-            if self._echo is not None:
-                self._echo.write(text)
+            for line in lines:
+                self._console(line)
         return len(text)
+
+    def _console(self, line: str) -> None:
+        progress = self.progress
+        if progress.quiet:
+            return
+        match = _PROGRESS_LINE.match(line)
+        if match is not None:
+            if progress.phase_name != 'lockstep':
+                progress.phase('lockstep', total_s=float(match.group(2)))
+            if progress.terminal:
+                progress.update(float(match.group(1)))
+                return
+            now = time.monotonic()  # not a terminal: the node's own line, now and then
+            if now - self._last_progress_line >= progress.period_s:
+                self._last_progress_line = now
+                progress.write(line)
+            return
+        if _INFO_LINE.match(line):
+            if 'solving the plane change' in line:
+                progress.phase('planning (IPOPT)')
+            elif 'engine built and trimmed' in line and progress.phase_name != 'lockstep':
+                progress.phase('lockstep starting')
+            return
+        if progress.terminal and line.startswith('[supervisor] ') and (
+                line.startswith('[supervisor] starting ') or line.endswith(' is ready')):
+            return  # routine: graph.log has it; the bar says the nodes are starting
+        progress.write(line)
 
     def _write_log(self, text: str) -> None:
         if self.log_error is not None:
@@ -276,8 +318,6 @@ class _Sink:
                     self._log.flush()
                 except OSError as error:
                     self.log_error = error
-        if self._echo is not None:
-            self._echo.flush()
 
     def last_error_of(self, node: str) -> str | None:
         """Return the last line a child printed about its failure (``[node] node: ...``)."""
@@ -366,12 +406,15 @@ def _run_claimed(loaded: Scenario, name: str, out_dir: Path, scenario_items: lis
     from ..core.histories import write_histories
     from ..core.runner import write_summary
 
+    from ..progress import Progress
+
     bag_dir = out_dir / 'bag'
-    echo = None if quiet else sys.stderr
+    inverse = loaded.config.inverse
+    progress = Progress(inverse.duration_s if loaded.kind == 'inverse' else None,
+                        inverse.step_s, quiet=quiet)
 
     def say(text: str) -> None:
-        if echo is not None:
-            print(f'[aeroassist] {text}', file=echo, flush=True)
+        progress.write(f'[aeroassist] {text}')
 
     _prepare_bag_dir(bag_dir, say)
     parameters_file = out_dir / 'parameters.yaml'
@@ -391,10 +434,12 @@ def _run_claimed(loaded: Scenario, name: str, out_dir: Path, scenario_items: lis
         f'{namespace}/state/odometry' + (
             ' (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST)' if claim.automatic else ''))
     log = open(out_dir / 'graph.log', 'w', encoding='utf-8')
-    sink = _Sink(log, echo)
+    sink = _Sink(log, progress)
+    progress.phase('starting the nodes (a first run compiles the engine)')
     try:
         result, stopped_by = _supervise(children, supervisor_config, sink, runtime, namespace)
     finally:
+        progress.close()
         try:
             log.close()
         except OSError as error:  # a full disk: the log's end is lost, the run's result is not

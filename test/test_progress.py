@@ -1,0 +1,57 @@
+# Copyright 2026 aeroassist_ros maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Console progress: a bar on a terminal, a line now and then elsewhere, nothing when quiet."""
+
+import io
+import subprocess
+import sys
+
+from aeroassist_ros.progress import Progress
+
+
+def test_quiet_prints_nothing():
+    stream = io.StringIO()
+    with Progress(100.0, 0.1, quiet=True, stream=stream) as progress:
+        progress.phase('lockstep', total_s=100.0)
+        progress.update(50.0)
+        progress.write('a message')
+    assert stream.getvalue() == ''
+
+
+def test_not_a_terminal_prints_the_phase_then_a_line_per_period():
+    stream = io.StringIO()  # not a terminal
+    with Progress(stream=stream, period_s=0.0) as progress:
+        assert not progress.terminal
+        progress.phase('lockstep', total_s=100.0)
+        progress.update(25.0)
+        progress.update(50.0)
+        progress.write('[supervisor] a message')
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == '[aeroassist] lockstep'
+    assert lines[1].startswith('[aeroassist] lockstep, t = 25.0 / 100.0 s (25 %)')
+    assert lines[2].startswith('[aeroassist] lockstep, t = 50.0 / 100.0 s (50 %)')
+    assert lines[3] == '[supervisor] a message'
+    rare = io.StringIO()
+    with Progress(stream=rare, period_s=3600.0) as progress:
+        progress.phase('lockstep', total_s=100.0)
+        for t in range(1, 100):
+            progress.update(float(t))
+    assert rare.getvalue().splitlines() == ['[aeroassist] lockstep']  # none within the period
+
+
+def test_a_terminal_draws_a_bar_with_sim_time_rate_and_eta():
+    stream = io.StringIO()
+    with Progress(step_s=0.1, stream=stream, terminal=True) as progress:
+        progress.phase('lockstep', total_s=200.0)
+        progress.update(100.0)
+        progress.write('[supervisor] a message')
+    text = stream.getvalue()
+    assert 'lockstep' in text and '50%' in text and 't = 100.0/200.0 s' in text
+    assert 'steps/s' in text and '[supervisor] a message' in text
+
+
+def test_the_commands_have_quiet():
+    for command in (['run', '--help'], ['plan', '--help']):
+        result = subprocess.run([sys.executable, '-m', 'aeroassist_ros.cli', *command],
+                                capture_output=True, text=True, timeout=60)
+        assert result.returncode == 0 and '--quiet' in result.stdout, result.stderr
