@@ -15,8 +15,12 @@ In one run, each figure the median of ``--runs`` runs:
    and 2; and the messaging cost per step (graph step time less the core's per-step
    compute) against the ping-pong round trip;
 4. the recorder alone (``bench_recorder.py``'s): messages/s as fast as a publisher can, lost;
-5. the main job: ``aeroassist run`` with its default scenario (graph, bag, summary) as a
-   command, wall time, and each node's peak resident memory.
+5. the main job: ``aeroassist run`` with its default scenario (graph, bag, summary, report) as
+   a command, wall time, and each node's peak resident memory; then the same command
+   ``--core-only``, and the ratio of the two wall times.
+
+The first line names the ROS 2 distribution (rclpy), Python and numpy: run it in each venv
+(``make bench`` and ``make bench ROS_DISTRO=kilted``).
 
 Usage: ``python bench/bench_graph.py [--runs 3] [--scenario case3_nominal] [--duration 200]``.
 """
@@ -81,18 +85,29 @@ def _graph_rate(scenario: str, duration: float) -> dict:
             'wall_s': summary['wall_time_s']}
 
 
-def _main_job(env: dict) -> dict:
+def _main_job(env: dict, *extra: str) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         started = time.perf_counter()
         result = subprocess.run([sys.executable, '-m', 'aeroassist_ros.cli', 'run', '--out', tmp,
-                                 '--quiet'], env=env, capture_output=True, text=True,
+                                 '--quiet', *extra], env=env, capture_output=True, text=True,
                                 timeout=1800)
         wall = time.perf_counter() - started
         if result.returncode != 0:
             raise RuntimeError(result.stdout + result.stderr)
         summary = json.loads((Path(tmp) / 'summary.json').read_text())
     return {'wall_s': wall, 'scenario': summary['scenario'], 'steps': summary['steps'],
-            'rss': {n: e['peak_rss_MB'] for n, e in summary['nodes'].items()}}
+            'rss': {n: e['peak_rss_MB'] for n, e in summary.get('nodes', {}).items()}}
+
+
+def _distribution() -> str:
+    """Name the ROS 2 distribution, rclpy, Python and numpy this benchmark runs on."""
+    from importlib.metadata import distributions, version
+    import platform
+    names = {d.metadata['Name'].lower() for d in distributions()}
+    distro = 'Jazzy' if 'ros-jazzy-rclpy' in names else 'Kilted' if version(
+        'ros-rclpy').startswith('9.') else 'unknown'
+    return (f'ROS 2 {distro} (rclpy {version("ros-rclpy")}), CPython {platform.python_version()}, '
+            f'numpy {version("numpy")}')
 
 
 def main() -> int:
@@ -112,6 +127,7 @@ def main() -> int:
     os.environ.update({k: env[k] for k in shared})
     median = statistics.median
 
+    print(_distribution())
     bare = [pingpong._bare_run(env, args.round_trips)['rate'] for _ in range(args.runs)]
     core = [_core_rate(args.scenario, args.duration) for _ in range(args.runs)]
     graph = [_graph_rate(args.scenario, args.duration) for _ in range(args.runs)]
@@ -155,9 +171,12 @@ def main() -> int:
     if not args.no_main_job:
         job = _main_job(env)
         rss = ', '.join(f'{n} {v:.0f} MB' for n, v in job['rss'].items())
+        core_job = _main_job(env, '--core-only')
         print(f'main job (aeroassist run, default scenario {job["scenario"]}, {job["steps"]} '
-              f'steps, graph + bag + summary): {job["wall_s"]:.1f} s wall; peak resident '
-              f'memory: {rss}')
+              f'steps, graph + bag + summary + report): {job["wall_s"]:.1f} s wall; peak '
+              f'resident memory: {rss}')
+        print(f'  the same --core-only (summary + report): {core_job["wall_s"]:.1f} s wall; '
+              f'graph / core-only = {job["wall_s"] / core_job["wall_s"]:.2f}')
     return 0
 
 
