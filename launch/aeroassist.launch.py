@@ -62,7 +62,7 @@ def _graph(context, *args, **kwargs):
 
     return [
         Node(package=PACKAGE, executable='recorder', name='recorder', output='screen',
-             arguments=['-o', bag, *recorded_topics(namespace), '--custom',
+             arguments=['-o', bag, *recorded_topics(namespace), '--from-copies', '--custom',
                         f'scenario={scenario}'],
              ros_arguments=ros_arguments, parameters=parameters('recorder')),
         Node(package=PACKAGE, executable='trajectory_planner', name='trajectory_planner',

@@ -228,3 +228,35 @@ def test_every_graph_node_reports_on_diagnostics(tmp_path, private_domain):
         rclpy.shutdown(context=context)
     for name in ('trajectory_planner', 'inverse_simulation', 'dynamics'):
         assert 0 in seen.get(f'/diag/{name}', set()), seen  # level OK at least once
+
+
+@pytest.mark.ros
+@pytest.mark.slow
+def test_a_stalled_observer_on_every_view_costs_the_run_nothing(tmp_path, private_domain):
+    """A hung subscriber (reliable, keep-all, SIGSTOPped once matched) on every view."""
+    from aeroassist_ros.analysis.reader import BagReader
+    from aeroassist_ros.ros.contract import VIEWS
+
+    env = dict(os.environ, **private_domain)
+    bench = Path(__file__).resolve().parents[1] / 'bench' / 'bench_observer.py'
+    observer = subprocess.Popen([sys.executable, str(bench), '--stall', *VIEWS], env=env,
+                                stdout=subprocess.PIPE, text=True)
+    try:
+        run = subprocess.Popen(
+            [str(BIN / 'aeroassist'), 'run', 'case1', '--set', 'inverse.duration_s=200',
+             '--out', str(tmp_path / 'run'), '--quiet', '--no-report'], env=env, text=True,
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+        _finish(run)
+        assert observer.poll() is None  # it was there, hung, the whole run
+        assert observer.stdout is not None
+        assert observer.stdout.readline().startswith('stalled on 4 topics')
+    finally:
+        observer.kill()  # stopped: only SIGKILL ends it
+        observer.wait(10)
+    summary = json.loads((tmp_path / 'run' / 'summary.json').read_text())
+    assert summary['completed'] and summary['bag_complete']
+    with BagReader(tmp_path / 'run' / 'bag') as reader:
+        counts = {topic: info.message_count for topic, info in reader.topics.items()}
+    for topic in ('/state/odometry', '/state/navsat', '/state/flight', '/state/vector'):
+        assert counts[topic] == 2001, topic  # the recorder got every message
+    assert counts['/guidance/commands'] == counts['/controls'] == 2000

@@ -16,6 +16,13 @@ QoS
     values published once (profile, path, initial state) that late subscribers must get.
     ``/clock`` is published by the lockstep server with the stream QoS; nodes that use sim
     time subscribe to it best effort, which matches.
+    ``view``: the per-step topics offered to outside observers (:data:`VIEWS`): reliable,
+    volatile, keep-last :data:`VIEW_DEPTH`, so a slow or stalled subscriber (RViz, ``ros2 topic
+    echo``, a bridge) loses its oldest samples instead of holding the run back. Each is also
+    published, with the stream QoS, on its recording copy ``_record/<name>`` (a hidden topic,
+    :func:`recording_copy`), which the recorder reads and records under the view's name: the
+    bag still holds every message. The lockstep topics (``state/vector``, ``controls``,
+    ``/clock``) stay stream topics.
 """
 
 from __future__ import annotations
@@ -30,7 +37,8 @@ from ..core.eom.rigid_body import RIGID_BODY_CONTROLS, RIGID_BODY_STATES
 __all__ = ['NODES', 'Topic', 'TOPICS', 'STATE_VECTOR_NAMES', 'control_names',
            'FLIGHT_EXTRA_NAMES', 'SATURATION_LIMITS', 'PLAN_JOINTS', 'PLAN_REQUIRED',
            'PLAN_SCALE', 'plan_to_joints', 'plan_from_joints', 'stream_qos',
-           'latched_qos', 'recorded_topics', 'DIAGNOSTICS', 'diagnostics_qos']
+           'latched_qos', 'recorded_topics', 'DIAGNOSTICS', 'diagnostics_qos', 'VIEWS',
+           'RECORDING_COPY', 'recording_copy', 'view_qos']
 
 #: The graph's nodes (ROS node names), in start order; the executable of each is its name.
 NODES = ('recorder', 'trajectory_planner', 'inverse_simulation', 'dynamics')
@@ -56,17 +64,17 @@ TOPICS: dict[str, Topic] = {t.name: t for t in (
     Topic('controls', 'sensor_msgs/msg/JointState', 'stream', 'inverse_simulation',
           'lockstep reply: thrust N (mean over the step), elevator, aileron, rudder rad, '
           'throttle 1 or pulse_frequency Hz, held over [t_k, t_k+1); stamp t_k'),
-    Topic('state/odometry', 'nav_msgs/msg/Odometry', 'stream', 'dynamics',
+    Topic('state/odometry', 'nav_msgs/msg/Odometry', 'view', 'dynamics',
           'pose of base_link (body FLU) in earth (ECEF), Earth-relative twist in base_link'),
-    Topic('state/navsat', 'sensor_msgs/msg/NavSatFix', 'stream', 'dynamics',
+    Topic('state/navsat', 'sensor_msgs/msg/NavSatFix', 'view', 'dynamics',
           'WGS-84 geodetic latitude, longitude (deg) and ellipsoidal height (m) of r_BE_E'),
-    Topic('state/flight', 'sensor_msgs/msg/JointState', 'stream', 'dynamics',
+    Topic('state/flight', 'sensor_msgs/msg/JointState', 'view', 'dynamics',
           'every rigid-body model output (SI, rad) plus heat_rate W/m^2 and wall_temperature K'),
     Topic('guidance/profile', 'trajectory_msgs/msg/JointTrajectory', 'latched',
           'trajectory_planner', 'desired laws sampled: values, rates, time_from_start'),
     Topic('guidance/path', 'nav_msgs/msg/Path', 'latched', 'trajectory_planner',
           'planned c.g. path in earth (ECEF), optimal scenarios'),
-    Topic('guidance/commands', 'sensor_msgs/msg/JointState', 'stream', 'inverse_simulation',
+    Topic('guidance/commands', 'sensor_msgs/msg/JointState', 'view', 'inverse_simulation',
           'c.g.-level commands, desired outputs, Newton figures and saturation flags; stamp t_k'),
     Topic('initial_state', 'sensor_msgs/msg/JointState', 'latched', 'inverse_simulation',
           'the trimmed initial state (names of state/vector); stamp 0'),
@@ -152,6 +160,26 @@ def latched_qos() -> QoSProfile:
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+#: The per-step topics offered to outside observers (``view`` QoS, see the module docstring).
+VIEWS = tuple(name for name, topic in TOPICS.items() if topic.qos == 'view')
+#: Depth of the observers' views [messages].
+VIEW_DEPTH = 100
+#: First name part of the recording copies of the views (hidden: it starts with ``_``).
+RECORDING_COPY = '_record'
+
+
+def recording_copy(name: str) -> str:
+    """Return the relative name of the recording copy of view ``name`` (``_record/<name>``)."""
+    return f'{RECORDING_COPY}/{name}'
+
+
+def view_qos() -> QoSProfile:
+    """Return the QoS of the observers' views: reliable, volatile, keep-last (never waits)."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=VIEW_DEPTH,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
 
 
 def diagnostics_qos() -> QoSProfile:

@@ -199,7 +199,8 @@ def graph_children(bag_dir: Path, parameters_file: Path, scenario: Scenario,
     node_namespace = namespace or '/'
     recorder = ChildSpec(
         'recorder', (*_executable('recorder'), '-o', str(bag_dir), *recorded_topics(namespace),
-                     '--custom', f'scenario={scenario.name}', *ros_args('recorder')),
+                     '--from-copies', '--custom', f'scenario={scenario.name}',
+                     *ros_args('recorder')),
         role='recorder', ready=ReadySpec('recorder', namespace=node_namespace), env=env)
     children = [recorder]
     for node in NODES[1:]:

@@ -41,7 +41,8 @@ import traceback
 from typing import Any
 
 from . import runtime
-from .contract import DIAGNOSTICS, diagnostics_qos, latched_qos, stream_qos, TOPICS
+from .contract import DIAGNOSTICS, diagnostics_qos, latched_qos, recording_copy, \
+    stream_qos, TOPICS, view_qos
 from .convert import diagnostic_array_from_status
 from .lockstep import LockstepConfig, LockstepError
 from ..core.params import Config, ConfigError, param
@@ -105,6 +106,7 @@ class GraphNode:
         self.node = Node(name)
         self.log = self.node.get_logger()
         self._publishers: dict[str, Any] = {}
+        self._views: dict[str, Any] = {}
         self.published: dict[str, int] = {}
         self._executor = SingleThreadedExecutor(context=self.node.context)
         self._executor.add_node(self.node)
@@ -136,8 +138,15 @@ class GraphNode:
         """Create the publisher of a topic of the contract (its type and QoS)."""
         from .recorder import message_class
         entry = TOPICS[topic]
+        msg_type = message_class(entry.type_name)
         qos = latched_qos() if entry.qos == 'latched' else stream_qos()
-        publisher: Any = self.node.create_publisher(message_class(entry.type_name), topic, qos)
+        if entry.qos == 'view':
+            # Observers get the keep-last view; the recorder the keep-all recording copy,
+            # which the readiness waits and the counts are about.
+            self._views[topic] = self.node.create_publisher(msg_type, topic, view_qos())
+            publisher: Any = self.node.create_publisher(msg_type, recording_copy(topic), qos)
+        else:
+            publisher = self.node.create_publisher(msg_type, topic, qos)
         self._publishers[topic] = publisher
         self.published.setdefault(topic, 0)
         return publisher
@@ -145,6 +154,9 @@ class GraphNode:
     def publish(self, topic: str, msg: Any) -> None:
         """Publish on a topic made by :meth:`publisher`, never losing the message; count it."""
         runtime.publish_reliably(self._publishers[topic], msg, self._publish_timeout())
+        view = self._views.get(topic)
+        if view is not None:
+            view.publish(msg)  # keep-last: never waits for an observer
         self.published[topic] += 1
 
     def count(self, topic: str, messages: int = 1) -> None:

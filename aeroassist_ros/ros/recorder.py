@@ -696,11 +696,16 @@ class Recorder:
     record_all
         Also record every other topic that has a publisher, except hidden ones and those
         matching ``exclude`` (regular expressions, full match).
+    from_copies
+        Record the graph's views (:data:`~aeroassist_ros.ros.contract.VIEWS`) among
+        ``topics`` from their keep-all recording copies, under the views' names.
 
     """
 
     def __init__(self, node: Any, writer: BagWriter, *, topics: Sequence[str] = (),
-                 record_all: bool = False, exclude: Sequence[str] = ()) -> None:
+                 record_all: bool = False, exclude: Sequence[str] = (),
+                 from_copies: bool = False) -> None:
+        from .contract import recording_copy, VIEWS
         from .convert import stamp_of_cdr
         from .runtime import Inbox
         self._stamp_of_cdr = stamp_of_cdr  # imported here: the module needs no message package
@@ -709,6 +714,11 @@ class Recorder:
         self.config = writer.config
         self.clock_topic = self._full_name('/clock')
         self.wanted = {self._full_name(t) for t in topics}
+        # The graph's views are recorded from their keep-all recording copies, under the
+        # views' names (see aeroassist_ros.ros.contract): copy's full name -> view's.
+        self.copies = {self._full_name(recording_copy(v)): self._full_name(v) for v in VIEWS
+                       if self._full_name(v) in self.wanted} if from_copies else {}
+        self.wanted = (self.wanted - set(self.copies.values())) | set(self.copies)
         self.record_all = record_all
         self.exclude = [re.compile(e) for e in exclude]
         self._pairs: list[tuple[Any, int, bool, bool]] = []  # sub, channel, clock?, stamped?
@@ -739,7 +749,10 @@ class Recorder:
         self._last_discovery = time.monotonic()
         added = []
         for topic, types in self.node.get_topic_names_and_types():
-            if topic in self.writer.topics or topic in self._skipped or not self._selected(topic):
+            if self.record_all and topic in self.copies.values():
+                continue  # recorded from its copy
+            name = self.copies.get(topic, topic)
+            if name in self.writer.topics or topic in self._skipped or not self._selected(topic):
                 continue
             publishers = self.node.get_publishers_info_by_topic(topic)
             if not publishers:
@@ -766,7 +779,7 @@ class Recorder:
                 DurabilityPolicy.VOLATILE)
             hashes = {str(p.topic_type_hash) for p in publishers if p.topic_type == type_name}
             digest = type_hash(type_name) or (hashes.pop() if len(hashes) == 1 else '')
-            channel = self.writer.add_topic(topic, type_name, offered, digest)
+            channel = self.writer.add_topic(name, type_name, offered, digest)
             is_clock = topic == self.clock_topic
             stamped = self.config.time_source == 'header' and leading_stamp(type_name)
 
@@ -779,7 +792,8 @@ class Recorder:
             self._pairs.append((subscription, channel, is_clock, stamped))
             self._inbox.add(subscription)
             added.append(topic)
-            self.log.info(f'recording {topic} ({type_name}, '
+            source = f' from {topic}' if name != topic else ''
+            self.log.info(f'recording {name}{source} ({type_name}, '
                           f'{"reliable" if reliable else "best effort"}'
                           f'{", transient local" if latched else ""})')
         return added
@@ -877,6 +891,9 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument('--max-duration', type=float, metavar='SECONDS',
                         help='stop after this long')
     parser.add_argument('--node-name', default='recorder', help='name of the ROS node')
+    parser.add_argument('--from-copies', action='store_true',
+                        help="record the graph's observer views from their keep-all recording "
+                        "copies (_record/<view>), under the views' names")
     return parser
 
 
@@ -908,7 +925,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         config = runtime.declare_config(node, RecorderConfig)
         writer = BagWriter(args.output or default_bag_name(), config, custom_data=custom)
         recorder = Recorder(node, writer, topics=args.topics, record_all=args.all,
-                            exclude=args.exclude or ['/parameter_events'])
+                            exclude=args.exclude or ['/parameter_events'],
+                            from_copies=args.from_copies)
         node.get_logger().info(f'writing {writer.mcap_path}')
         recorder.run(stop, max_messages=args.max_messages, max_duration_s=args.max_duration)
         code = 0
