@@ -106,11 +106,12 @@ def main() -> int:
     rate_observed = median(r['rate'] for r in observed)
     steps = round(args.duration / 0.1)
     print(f'{args.scenario}, {steps} steps, stalled subscribers on {", ".join(topics)}')
-    print(f'alone: {rate_alone:,.0f} steps/s (runs '
-          f'{", ".join(f"{r["rate"]:.0f}" for r in alone)})')
-    print(f'with the stalled observer: {rate_observed:,.0f} steps/s (runs '
-          f'{", ".join(f"{r["rate"]:.0f}" for r in observed)}); ratio '
-          f'{rate_observed / rate_alone:.2f}')
+
+    def rates(runs: list) -> str:
+        return ', '.join(f'{r["rate"]:.0f}' for r in runs)
+    print(f'alone: {rate_alone:,.0f} steps/s (runs {rates(alone)})')
+    print(f'with the stalled observer: {rate_observed:,.0f} steps/s (runs {rates(observed)}); '
+          f'ratio {rate_observed / rate_alone:.2f}')
     for name, runs in (('alone', alone), ('observed', observed)):
         for r in runs:
             if not r['ok']:
