@@ -825,7 +825,7 @@ def test_the_nodes_the_launch_file_describes_run_the_graph(monkeypatch, tmp_path
     bag = tmp_path / 'bag'
     context = types.SimpleNamespace(launch_configurations={
         'scenario': 'case1', 'overrides': 'inverse.duration_s=5', 'bag': str(bag),
-        'real_time_factor': '0'})
+        'real_time_factor': '0', 'namespace': '', 'use_sim_time': 'true'})
     started = {}
     for node in opaque.kwargs['function'](context):
         kwargs = node.kwargs
@@ -838,6 +838,7 @@ def test_the_nodes_the_launch_file_describes_run_the_graph(monkeypatch, tmp_path
         executable = Path(sys.executable).with_name(kwargs['executable'])
         assert executable.is_file(), executable  # the console script pip installed
         argv = [*kwargs.get('arguments', []), '--ros-args', '-r', f'__node:={kwargs["name"]}',
+                *kwargs.get('ros_arguments', []),
                 *[a for f in files for a in ('--params-file', f)]]
         started[kwargs['name']] = (node_processes.start(str(executable), *argv,
                                                         name=kwargs['name'], env=env), kwargs)
