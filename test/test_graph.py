@@ -15,6 +15,7 @@ bag. Short runs (20 s of sim time) keep the suite fast.
 import json
 import os
 from pathlib import Path
+import re
 import signal
 import subprocess
 import sys
@@ -558,7 +559,9 @@ def test_a_full_disk_under_the_recorder_ends_the_run_keeping_what_was_written(
         out = launcher.output()
         assert code == 1, out
         assert 'Traceback' not in out
-        assert ('the graph run failed: recorder exited with code 1 (recorder: ' in out), out
+        # The disk may fill while the graph is still starting (a loaded machine).
+        assert re.search(r'the graph run failed: recorder exited with code 1'
+                         r'( during start-up)? \(recorder: ', out), out
         assert 'No space left on device: recording stopped; the ' in out
         assert 'messages written before are readable' in out
         assert 'is closed and readable' in out

@@ -341,7 +341,7 @@ def test_an_ipopt_restoration_failure_is_reported_with_its_status(monkeypatch, t
     plan_command.add_parser(parser.add_subparsers(dest='command'))
     settings = [f'{key}={value}' for key, value in TEST_SETTINGS.items()]
     args = parser.parse_args(['plan', '--delta-i-deg', '5', '--out', str(tmp_path / 'plan'),
-                              *[a for s in settings for a in ('--set', s)]])
+                              '--quiet', *[a for s in settings for a in ('--set', s)]])
     assert plan_command.run(args) == 3
     captured = capsys.readouterr()
     lines = captured.err.strip().splitlines()
