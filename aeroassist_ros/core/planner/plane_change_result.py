@@ -39,8 +39,7 @@ import numpy as np
 from .kepler import relative_state, state_to_inertial
 from .propulsive import propulsive_plane_change, PropulsiveComparison
 from .solution import OcpSolution
-from ..eom.point_mass import POINT_MASS_STATES
-from ..eom.point_mass import PointMassModel
+from ..eom.point_mass import POINT_MASS_STATES, PointMassModel
 from ..frames import orbital_elements
 from ..propagation import propagate, PropagatorConfig
 
