@@ -24,7 +24,7 @@ setup(
     name=PACKAGE,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*', 'bench']),
-    package_data={f'{PACKAGE}.core': ['data/*.csv', 'data/*.npz']},
+    package_data={f'{PACKAGE}.core.models.aero': ['data/*.csv', 'data/*.npz']},
     data_files=[
         ('share/ament_index/resource_index/packages', [f'resource/{PACKAGE}']),
         (f'share/{PACKAGE}', ['package.xml']),
@@ -43,11 +43,11 @@ setup(
     entry_points={
         'console_scripts': [
             'aeroassist = aeroassist_ros.cli:main',
-            'recorder = aeroassist_ros.ros.recorder:main',
-            'player = aeroassist_ros.ros.player:main',
-            'trajectory_planner = aeroassist_ros.ros.planner_node:main',
-            'inverse_simulation = aeroassist_ros.ros.inverse_node:main',
-            'dynamics = aeroassist_ros.ros.dynamics_node:main',
+            'recorder = aeroassist_ros.ros.nodes.recorder:main',
+            'player = aeroassist_ros.ros.nodes.player:main',
+            'trajectory_planner = aeroassist_ros.ros.nodes.planner:main',
+            'inverse_simulation = aeroassist_ros.ros.nodes.inverse:main',
+            'dynamics = aeroassist_ros.ros.nodes.dynamics:main',
         ],
     },
 )

@@ -20,7 +20,7 @@ from pathlib import Path
 import sys
 from typing import Any
 
-from .core.params import ConfigError
+from .core.config.params import ConfigError
 
 #: Scenario of ``aeroassist run`` without a name (the main job of the README).
 DEFAULT_SCENARIO = 'optimal_10deg'
@@ -107,13 +107,13 @@ def print_summary(summary: dict[str, Any], out: Path) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from .core.resources import writable_directory
+    from .core.config.resources import writable_directory
     from .progress import Progress
     out = writable_directory(args.out)
     if args.vehicle:
         args.overrides = [f'vehicle={args.vehicle}', *args.overrides]
     if args.core_only:
-        from .core.runner import run_scenario
+        from .core.mission.runner import run_scenario
         try:
             with Progress(quiet=args.quiet) as progress:
                 progress.phase('building the engine (a first run compiles it)')
@@ -127,7 +127,7 @@ def _run(args: argparse.Namespace) -> int:
             return 1
     else:
         try:
-            graph = importlib.import_module('aeroassist_ros.ros.graph')
+            graph = importlib.import_module('aeroassist_ros.ros.graph.run')
         except ModuleNotFoundError as error:
             raise SystemExit(f'aeroassist run: the ROS graph is not available ({error}); '
                              'use --core-only') from None
@@ -135,7 +135,7 @@ def _run(args: argparse.Namespace) -> int:
                                   namespace=args.namespace)
     if not args.no_report:
         from .analysis.report import report_for_run_dir
-        from .analysis.series import AnalysisError
+        from .analysis.run_data import AnalysisError
         try:
             with Progress(quiet=args.quiet) as progress:
                 progress.phase('writing the report and its figures')
@@ -152,12 +152,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         if args.command == 'scenarios':
-            from .core.scenarios import list_scenarios
+            from .core.mission.scenarios import list_scenarios
             for name, description in list_scenarios():
                 print(f'{name:18s} {description}')
             return 0
         if args.command == 'showcase':
-            from .core.showcase import format_showcase, showcase
+            from .core.mission.showcase import format_showcase, showcase
             data = showcase()
             print(json.dumps(data, indent=2) if args.json else format_showcase(data))
             return 0

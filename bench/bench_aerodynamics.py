@@ -18,9 +18,9 @@ import math
 import statistics
 import time
 
-from aeroassist_ros.core.aero.heating import sutton_graves_heat_rate_W_m2
-from aeroassist_ros.core.interfaces import ControlDeflections
-from aeroassist_ros.core.vehicle import load_vehicle
+from aeroassist_ros.core.models.aero.heating import sutton_graves_heat_rate_W_m2
+from aeroassist_ros.core.models.interfaces import ControlDeflections
+from aeroassist_ros.core.models.vehicle import load_vehicle
 import casadi as ca
 import numpy as np
 

@@ -10,8 +10,8 @@ import statistics
 import time
 from typing import Callable
 
-from aeroassist_ros.core.atmosphere import (
-    atmosphere_function, ExponentialAtmosphere, US76Atmosphere)
+from aeroassist_ros.core.models.atmosphere import (atmosphere_function, ExponentialAtmosphere,
+                                                   US76Atmosphere)
 import casadi as ca
 import numpy as np
 

@@ -7,20 +7,20 @@ For the point-mass (C8) and rigid-body (6-DOF) equations, in vacuum and with the
 and the vehicle's aerodynamic model, prints the median over several runs of the time of one
 numpy RHS evaluation, one casadi.Function RHS evaluation called with numpy arguments (with and
 without conversion of the result to numpy) and through its zero-copy buffer
-(:class:`~aeroassist_ros.core.eom.BufferedFunction`), one buffered Jacobian and one buffered RK4
+(:class:`~aeroassist_ros.core.dynamics.BufferedFunction`), one buffered Jacobian and one buffered RK4
 step, then the throughput of
-:func:`~aeroassist_ros.core.propagation.propagate` (``python bench/bench_eom.py``).
+:func:`~aeroassist_ros.core.dynamics.propagation.propagate` (``python bench/bench_eom.py``).
 """
 
 import statistics
 import time
 from typing import Callable
 
-from aeroassist_ros.core.atmosphere import US76Atmosphere
-from aeroassist_ros.core.eom import (BufferedFunction, point_mass_state, PointMassModel,
-                                     RigidBodyModel)
-from aeroassist_ros.core.propagation import discrete_step_function, propagate
-from aeroassist_ros.core.vehicle import load_vehicle
+from aeroassist_ros.core.models.atmosphere import US76Atmosphere
+from aeroassist_ros.core.dynamics import (BufferedFunction, point_mass_state, PointMassModel,
+                                          RigidBodyModel)
+from aeroassist_ros.core.dynamics.propagation import discrete_step_function, propagate
+from aeroassist_ros.core.models.vehicle import load_vehicle
 import numpy as np
 
 RUNS = 7

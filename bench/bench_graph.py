@@ -8,7 +8,7 @@ In one run, each figure the median of ``--runs`` runs:
 1. bare rclpy ping-pong between two processes (``bench_pingpong.py``'s), round trips/s;
 2. the core-only run of the scenario (``run_inverse``, no ROS): steps/s of its loop, and the
    inverse engine's own time per step;
-3. the graph in lockstep (``aeroassist_ros.ros.graph.run_graph``, four processes, recorded):
+3. the graph in lockstep (``aeroassist_ros.ros.graph.run.run_graph``, four processes, recorded):
    steps/s of the dynamics node's loop, with where its time goes (integration, the other views
    of the state, publishing the request, waiting for the controls) and the inverse engine's
    time per step (its steps computed ahead on a predicted state count too); ratios to 1
@@ -48,8 +48,8 @@ def _load(name: str):
 
 def _core_rate(scenario: str, duration: float) -> dict:
     from aeroassist_ros.core.inverse.run import run_inverse
-    from aeroassist_ros.core.runner import build_model, surface_limits
-    from aeroassist_ros.core.scenarios import load_scenario
+    from aeroassist_ros.core.mission.runner import build_model, surface_limits
+    from aeroassist_ros.core.mission.scenarios import load_scenario
 
     loaded = load_scenario(scenario, [f'inverse.duration_s={duration}'])
     model = build_model(loaded.vehicle)
@@ -69,7 +69,7 @@ def _core_rate(scenario: str, duration: float) -> dict:
 
 def _graph_rate(scenario: str, duration: float) -> dict:
     from aeroassist_ros.analysis.histories import read_graph_bag
-    from aeroassist_ros.ros.graph import run_graph
+    from aeroassist_ros.ros.graph.run import run_graph
 
     with tempfile.TemporaryDirectory() as tmp:
         summary = run_graph(scenario, tmp, [f'inverse.duration_s={duration}'], quiet=True)

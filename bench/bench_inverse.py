@@ -29,8 +29,8 @@ def worker(name: str, duration: float | None) -> None:
     import resource
     import time
 
-    from aeroassist_ros.core.runner import run_inverse_scenario
-    from aeroassist_ros.core.scenarios import load_scenario
+    from aeroassist_ros.core.mission.runner import run_inverse_scenario
+    from aeroassist_ros.core.mission.scenarios import load_scenario
 
     overrides = [f'inverse.duration_s={duration}'] if duration else []
     scenario = load_scenario(name, overrides)

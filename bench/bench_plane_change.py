@@ -33,15 +33,15 @@ import sys
 import time
 
 from aeroassist_ros.core.planner import PlannerError, TranscriptionSettings
-from aeroassist_ros.core.planner.plane_change import (GUESS_VARIANTS, PlaneChangeConfig,
-                                                      PlaneChangePlanner)
+from aeroassist_ros.core.planner.problems.plane_change import (GUESS_VARIANTS, PlaneChangeConfig,
+                                                               PlaneChangePlanner)
 import numpy as np
 
 COLD = """
 import json, time
 start = time.perf_counter()
-from aeroassist_ros.core.planner.plane_change import PlaneChangePlanner
-from aeroassist_ros.core.vehicle import load_vehicle
+from aeroassist_ros.core.planner.problems.plane_change import PlaneChangePlanner
+from aeroassist_ros.core.models.vehicle import load_vehicle
 planner = PlaneChangePlanner(vehicle=load_vehicle({vehicle!r}))
 before = time.perf_counter() - start
 result = planner.solve({delta_i})
@@ -119,7 +119,7 @@ def section_growth(repeats: int, meshes: list[tuple[int, int]], vehicles: list[s
 
 
 def _growth(repeats: int, meshes: list[tuple[int, int]], vehicle: str, delta_i: float) -> None:
-    from aeroassist_ros.core.vehicle import load_vehicle
+    from aeroassist_ros.core.models.vehicle import load_vehicle
     planner = PlaneChangePlanner(PlaneChangeConfig().with_overrides({'mesh_refinements': 0}),
                                  load_vehicle(vehicle))
     coarse = planner.solve(delta_i, validate=False,
@@ -153,7 +153,7 @@ def _growth(repeats: int, meshes: list[tuple[int, int]], vehicle: str, delta_i: 
 
 def section_spread(vehicles: list[str]) -> None:
     """Section 4: every guess variant on the coarse mesh."""
-    from aeroassist_ros.core.vehicle import load_vehicle
+    from aeroassist_ros.core.models.vehicle import load_vehicle
     for vehicle in vehicles:
         print(f'4. Multi-start spread: every documented guess variant, coarse mesh (8 x 5), '
               f'{vehicle}')

@@ -27,11 +27,10 @@ import statistics
 import time
 from typing import Any
 
-from aeroassist_ros.core.planner import (multi_start, MultipleShooting, OcpSolver,
-                                         RadauCollocation)
-from aeroassist_ros.core.planner.shuttle import (BETTS_FINAL_LATITUDE_DEG, final_latitude_deg,
-                                                 shuttle_guess, shuttle_problem,
-                                                 ShuttleSettings)
+from aeroassist_ros.core.planner import multi_start, MultipleShooting, OcpSolver, RadauCollocation
+from aeroassist_ros.core.planner.problems.shuttle import (BETTS_FINAL_LATITUDE_DEG,
+                                                          final_latitude_deg, shuttle_guess,
+                                                          shuttle_problem, ShuttleSettings)
 
 EVALUATIONS = ('nlp_f', 'nlp_g', 'nlp_grad_f', 'nlp_jac_g', 'nlp_hess_l')
 

@@ -5,7 +5,7 @@ Recorder throughput: messages per second recorded with none lost, median of seve
 
 A publisher process sends N ``sensor_msgs/JointState`` messages (4 names, reliable, keep-all,
 retrying when back-pressure refuses a sample) at a target rate, or as fast as it can; the
-recorder (``aeroassist_ros.ros.recorder``, another process) records them and stops after N.
+recorder (``aeroassist_ros.ros.nodes.recorder``, another process) records them and stops after N.
 From the bag: the count, the gaps in the publisher sequence numbers (lost messages), and the
 recorded rate (messages over the span of their log times).
 
@@ -64,12 +64,12 @@ def _publish(count: int, rate: float) -> None:
 
 
 def _run(env: dict, count: int, rate: float) -> dict:
-    from aeroassist_ros.analysis.reader import BagReader
+    from aeroassist_ros.bags.reader import BagReader
 
     with tempfile.TemporaryDirectory() as tmp:
         bag = Path(tmp) / 'bag'
         recorder = subprocess.Popen(
-            [sys.executable, '-m', 'aeroassist_ros.ros.recorder', '/bench', '-o', str(bag),
+            [sys.executable, '-m', 'aeroassist_ros.ros.nodes.recorder', '/bench', '-o', str(bag),
              '--max-messages', str(count)], env=env, stdout=subprocess.DEVNULL,
             stderr=subprocess.PIPE, text=True)
         publisher = subprocess.run(

@@ -37,7 +37,7 @@ PACKAGE = 'aeroassist_ros'
 def _graph(context, *args, **kwargs):
     """Build the four node actions once the arguments are known."""
     from aeroassist_ros.ros.contract import recorded_topics
-    from aeroassist_ros.ros.graph import namespace_arguments, normalize_namespace
+    from aeroassist_ros.ros.graph.run import namespace_arguments, normalize_namespace
 
     share = get_package_share_directory(PACKAGE)
     scenario = LaunchConfiguration('scenario').perform(context)

@@ -15,14 +15,14 @@ US Standard Atmosphere 1976 (ussa1976 package) for the Knudsen calibration.
 
 import math
 
-from aeroassist_ros.core.aero import heating, rarefied
-from aeroassist_ros.core.aero.panels import build_reference_geometry, FlowCondition, \
-    panel_loads, wind_direction_B
-from aeroassist_ros.core.aero.table import load_table
-from aeroassist_ros.core.interfaces import AeroCoefficients, AerodynamicModel, \
-    ControlDeflections
-from aeroassist_ros.core.ops import CA, NP
-from aeroassist_ros.core.vehicle import load_vehicle
+from aeroassist_ros.core.models.aero import heating, rarefied
+from aeroassist_ros.core.models.aero.panels import (build_reference_geometry, FlowCondition,
+                                                    panel_loads, wind_direction_B)
+from aeroassist_ros.core.models.aero.table import load_table
+from aeroassist_ros.core.models.interfaces import (AeroCoefficients, AerodynamicModel,
+                                                   ControlDeflections)
+from aeroassist_ros.core.numerics.ops import CA, NP
+from aeroassist_ros.core.models.vehicle import load_vehicle
 import casadi as ca
 import numpy as np
 import pytest

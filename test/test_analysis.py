@@ -4,7 +4,7 @@
 Analysis: unit-tagged series, derived quantities, the paper's figures, the report, the CLI.
 
 Runs are short core-only runs (20 s of each inverse maneuver) written to temporary folders by
-the same :func:`~aeroassist_ros.core.runner.run_scenario` as ``aeroassist run --core-only``.
+the same :func:`~aeroassist_ros.core.mission.runner.run_scenario` as ``aeroassist run --core-only``.
 Derived quantities are checked against independent computations (the mass equation C6, L/D
 recovered from the recorded motion against the aerodynamic model, (L/D)max as an upper bound);
 figures are rendered and their text checked for overlaps; bad input gets a clear error.
@@ -18,12 +18,12 @@ import warnings
 
 from aeroassist_ros import cli
 from aeroassist_ros.analysis import figures as F
-from aeroassist_ros.analysis.report import (check_run, comparison_rows, paper_rows,
-                                            ReportConfig, write_report)
-from aeroassist_ros.analysis.series import AnalysisError, find_runs, RunData, Series
-from aeroassist_ros.core.constants import STANDARD_GRAVITY_M_S2
-from aeroassist_ros.core.histories import read_histories
-from aeroassist_ros.core.runner import run_scenario
+from aeroassist_ros.analysis.report import (check_run, comparison_rows, paper_rows, ReportConfig,
+                                            write_report)
+from aeroassist_ros.analysis.run_data import AnalysisError, find_runs, RunData, Series
+from aeroassist_ros.core.earth.constants import STANDARD_GRAVITY_M_S2
+from aeroassist_ros.core.mission.histories import read_histories
+from aeroassist_ros.core.mission.runner import run_scenario
 import numpy as np
 import pytest
 
@@ -437,8 +437,8 @@ def write_graph_bag(histories, bag_dir, scenario, chunk_size=786_432):
     ``state/flight`` and ``guidance/commands`` at the steps t_0 .. t_n-1; stamps in integer
     ns; the recorder's own writer (rosbag2 layout) with ``custom_data`` scenario.
     """
-    from aeroassist_ros.core.eom.rigid_body import RIGID_BODY_STATES
-    from aeroassist_ros.ros.recorder import BagWriter, message_definition, RecorderConfig
+    from aeroassist_ros.core.dynamics.rigid_body import RIGID_BODY_STATES
+    from aeroassist_ros.ros.nodes.recorder import BagWriter, message_definition, RecorderConfig
     from mcap_ros2._dynamic import serialize_dynamic
     encode = serialize_dynamic(JOINT_STATE, message_definition(JOINT_STATE)[1])[JOINT_STATE]
     t = histories['t']
@@ -542,7 +542,7 @@ def test_a_bag_of_another_scenario_or_without_the_graph_is_refused(bag_dir, tmp_
     assert cli.main(['analyze', str(bag_dir), '--scenario', 'case3_nominal', '--out',
                      str(tmp_path / 'out')]) == 2
     assert "is a run of 'case1', not of 'case3_nominal'" in capsys.readouterr().err
-    from aeroassist_ros.ros.recorder import BagWriter
+    from aeroassist_ros.ros.nodes.recorder import BagWriter
     with BagWriter(tmp_path / 'empty_bag') as bag:
         bag.add_topic('/chatter', JOINT_STATE)
     with pytest.raises(AnalysisError, match='not readable as a bag of the node graph'):

@@ -17,12 +17,12 @@ References (published values only):
 
 import math
 
-from aeroassist_ros.core import atmosphere
-from aeroassist_ros.core.atmosphere import (
-    atmosphere_function, AtmosphereConfig, build_atmosphere, ExponentialAtmosphere, us76_table,
-    US76Atmosphere, US76Config)
-from aeroassist_ros.core.interfaces import AtmosphereModel, AtmosphereProperties
-from aeroassist_ros.core.params import ConfigError
+from aeroassist_ros.core.models import atmosphere
+from aeroassist_ros.core.models.atmosphere import (atmosphere_function, AtmosphereConfig,
+                                                   build_atmosphere, ExponentialAtmosphere,
+                                                   us76_table, US76Atmosphere, US76Config)
+from aeroassist_ros.core.models.interfaces import AtmosphereModel, AtmosphereProperties
+from aeroassist_ros.core.config.params import ConfigError
 import casadi as ca
 import numpy as np
 import pytest

@@ -21,7 +21,7 @@ import sys
 import tempfile
 import time
 
-from aeroassist_ros.core.histories import read_histories
+from aeroassist_ros.core.mission.histories import read_histories
 from aeroassist_ros.ros import ros_environment
 from aeroassist_ros.ros.isolation import claim_run, DomainBusy
 import numpy as np
@@ -135,7 +135,7 @@ def test_the_recorder_resolves_its_topics_in_its_namespace(tmp_path):
     """Relative names and remapped ones resolve as the node's own publishers' would."""
     import rclpy
     from rclpy.node import Node
-    from aeroassist_ros.ros.recorder import BagWriter, Recorder
+    from aeroassist_ros.ros.nodes.recorder import BagWriter, Recorder
 
     ros_environment()
     context = rclpy.context.Context()
@@ -157,8 +157,8 @@ def test_the_recorder_resolves_its_topics_in_its_namespace(tmp_path):
 @pytest.mark.slow
 def test_two_namespaced_graphs_side_by_side_in_one_domain_record_every_topic(
         tmp_path, private_domain):
-    from aeroassist_ros.analysis.reader import BagReader
-    from aeroassist_ros.core.runner import run_scenario
+    from aeroassist_ros.bags.reader import BagReader
+    from aeroassist_ros.core.mission.runner import run_scenario
     from aeroassist_ros.ros.contract import recorded_topics
 
     env = dict(os.environ, **private_domain)
@@ -234,7 +234,7 @@ def test_every_graph_node_reports_on_diagnostics(tmp_path, private_domain):
 @pytest.mark.slow
 def test_a_stalled_observer_on_every_view_costs_the_run_nothing(tmp_path, private_domain):
     """A hung subscriber (reliable, keep-all, SIGSTOPped once matched) on every view."""
-    from aeroassist_ros.analysis.reader import BagReader
+    from aeroassist_ros.bags.reader import BagReader
     from aeroassist_ros.ros.contract import VIEWS
 
     env = dict(os.environ, **private_domain)

@@ -47,8 +47,8 @@ def test_every_core_module_imports_without_ros():
     files |= {'.'.join(('aeroassist_ros.core', *p.parent.relative_to(root).parts))
               for p in root.rglob('__init__.py') if p.parent != root}
     assert expected == len(files)
-    assert {'aeroassist_ros.core.aero.rarefied', 'aeroassist_ros.core.eom.point_mass',
-            'aeroassist_ros.core.planner.plane_change'} <= files
+    assert {'aeroassist_ros.core.models.aero.rarefied', 'aeroassist_ros.core.dynamics.point_mass',
+            'aeroassist_ros.core.planner.problems.plane_change'} <= files
 
 
 def test_probe_detects_a_ros_import():

@@ -20,11 +20,11 @@ at 80 km), whatever the default vehicle file says.
 
 import math
 
-from aeroassist_ros.core.atmosphere import US76Atmosphere
-from aeroassist_ros.core.eom.point_mass import point_mass_state, PointMassModel
-from aeroassist_ros.core.eom.rigid_body import rigid_body_state_from_flight, RigidBodyModel
-from aeroassist_ros.core.interfaces import AtmosphereProperties
-from aeroassist_ros.core.vehicle import load_vehicle
+from aeroassist_ros.core.models.atmosphere import US76Atmosphere
+from aeroassist_ros.core.dynamics.point_mass import point_mass_state, PointMassModel
+from aeroassist_ros.core.dynamics.rigid_body import rigid_body_state_from_flight, RigidBodyModel
+from aeroassist_ros.core.models.interfaces import AtmosphereProperties
+from aeroassist_ros.core.models.vehicle import load_vehicle
 import casadi as ca
 import numpy as np
 import pytest
@@ -258,7 +258,8 @@ def test_plane_change_nlp_gradient_jacobian_and_lagrangian_hessian(rng):
     grad f . d, J_g d and H_L d = d/dh grad L(w + h d), with L = f + lambda_g . g and IPOPT's
     own multipliers, against central differences with the step study.
     """
-    from aeroassist_ros.core.planner.plane_change import PlaneChangeConfig, PlaneChangePlanner
+    from aeroassist_ros.core.planner.problems.plane_change import (PlaneChangeConfig,
+                                                                   PlaneChangePlanner)
     from aeroassist_ros.core.planner.solve import PlannerError
     config = PlaneChangeConfig().with_overrides({
         'coarse_start': False, 'guess.starts': 1, 'transcription.intervals': 6,

@@ -19,7 +19,7 @@ import pytest
 _PROBE = """
 import warnings
 import casadi as ca
-from aeroassist_ros.core.compiled import compile_function
+from aeroassist_ros.core.numerics.compiled import compile_function
 warnings.simplefilter('always')
 x = ca.SX.sym('x')
 f = compile_function(ca.Function('fault_probe', [x], [x * x + 1.0]))
@@ -152,7 +152,7 @@ def test_a_full_disk_at_the_end_of_a_core_only_run_is_one_line(tmp_path, monkeyp
     """The run is done but its files do not fit: exit 1, the file and the reason, no traceback."""
     import errno
     from aeroassist_ros import cli
-    from aeroassist_ros.core import runner
+    from aeroassist_ros.core.mission import runner
 
     def full(path, histories):
         Path(path).write_bytes(b'PK')  # what a full disk leaves of the file

@@ -23,13 +23,13 @@ import time
 import types
 
 from aeroassist_ros.analysis.histories import read_graph_bag
-from aeroassist_ros.analysis.reader import BagReader
-from aeroassist_ros.core.histories import read_histories
-from aeroassist_ros.core.params import ConfigError, load_yaml
-from aeroassist_ros.core.runner import run_scenario
-from aeroassist_ros.core.scenarios import list_scenarios, load_scenario
+from aeroassist_ros.bags.reader import BagReader
+from aeroassist_ros.core.mission.histories import read_histories
+from aeroassist_ros.core.config.params import ConfigError, load_yaml
+from aeroassist_ros.core.mission.runner import run_scenario
+from aeroassist_ros.core.mission.scenarios import list_scenarios, load_scenario
 from aeroassist_ros.ros import contract
-from aeroassist_ros.ros.graph import NODE_CONFIGS, split_overrides
+from aeroassist_ros.ros.graph.run import NODE_CONFIGS, split_overrides
 import numpy as np
 import pytest
 
@@ -168,7 +168,7 @@ def test_the_bag_reads_back_identically_with_three_readers(runs):
 
 def test_the_state_views_in_the_bag_are_the_state_vector(runs):
     """Odometry, NavSatFix and the flight vector (serialized by codecs) match state/vector."""
-    from aeroassist_ros.core.frames import dcm_from_quaternion
+    from aeroassist_ros.core.earth.frames import dcm_from_quaternion
     from scipy.spatial.transform import Rotation
 
     by_topic = {}
@@ -214,9 +214,9 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
 def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
     """Hits and misses (disturbed states) give the bytes a responder without prediction gives."""
     from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
-    from aeroassist_ros.core.runner import build_model, surface_limits
+    from aeroassist_ros.core.mission.runner import build_model, surface_limits
     from aeroassist_ros.ros.convert import joint_state_codec
-    from aeroassist_ros.ros.inverse_node import InverseResponder
+    from aeroassist_ros.ros.nodes.inverse import InverseResponder
 
     scenario = load_scenario(name, ['inverse.duration_s=4'])
     config = scenario.config.inverse
@@ -254,9 +254,9 @@ def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
 
 def test_speculation_gives_up_on_states_it_never_predicts():
     from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
-    from aeroassist_ros.core.runner import build_model, surface_limits
+    from aeroassist_ros.core.mission.runner import build_model, surface_limits
     from aeroassist_ros.ros.convert import joint_state_codec
-    from aeroassist_ros.ros.inverse_node import InverseResponder
+    from aeroassist_ros.ros.nodes.inverse import InverseResponder
 
     scenario = load_scenario('case1', ['inverse.duration_s=3'])
     config = scenario.config.inverse
@@ -431,7 +431,7 @@ _INJECTIONS = {
     # bypassed: the reply is re-encoded after compute), as a foreign or broken node would.
     'nan_reply': ('inverse_simulation', """
 import numpy as np
-from aeroassist_ros.ros.inverse_node import InverseResponder
+from aeroassist_ros.ros.nodes.inverse import InverseResponder
 _compute = InverseResponder.compute
 def compute(self, request, stamp_ns):
     reply = _compute(self, request, stamp_ns)
@@ -486,7 +486,7 @@ _rec._UnbufferedFile.__init__ = _small
 
 def _executables(folder, fault):
     """Write the four nodes' executables (``AEROASSIST_GRAPH_EXECUTABLES``), one with a fault."""
-    from aeroassist_ros.ros.graph import _MODULES
+    from aeroassist_ros.ros.graph.run import _MODULES
     folder.mkdir()
     faulty_node, patch = _INJECTIONS[fault]
     for node, module in _MODULES.items():
@@ -590,14 +590,14 @@ def test_a_node_refuses_a_bad_parameter_at_start_and_on_a_later_set(node_process
              ['inverse.step_s', 'out of range', 'range [0.0001, 10]', '[s]']),
             ('lockstep.real_time_factor:=-1.0', ['lockstep.real_time_factor', 'out of range']),
             ('lockstep.reply_timeout_s:=2', ['lockstep.reply_timeout_s', "type 'INTEGER'"])):
-        bad = node_processes.start('aeroassist_ros.ros.dynamics_node', '--ros-args', '-p',
+        bad = node_processes.start('aeroassist_ros.ros.nodes.dynamics', '--ros-args', '-p',
                                    'scenario:=case1', '-p', value, name='bad')
         assert bad.wait(60) == 2, bad.output()
         assert 'dynamics: configuration error: ROS parameters of dynamics' in bad.output()
         for word in words:
             assert word in bad.output(), (word, bad.output())
 
-    node = node_processes.start('aeroassist_ros.ros.dynamics_node', '--ros-args', '-p',
+    node = node_processes.start('aeroassist_ros.ros.nodes.dynamics', '--ros-args', '-p',
                                 'scenario:=case1', '-p', 'recorder_subscribers:=0',
                                 name='dynamics')
     import rclpy
@@ -689,10 +689,10 @@ def test_the_contract_names_what_the_analysis_reads():
 
 
 def test_the_compiled_heating_equals_the_core_heating():
-    from aeroassist_ros.core.eom.common import BufferedFunction
-    from aeroassist_ros.core.histories import heating_along
-    from aeroassist_ros.core.runner import build_model
-    from aeroassist_ros.ros.dynamics_node import heating_function
+    from aeroassist_ros.core.dynamics.common import BufferedFunction
+    from aeroassist_ros.core.mission.histories import heating_along
+    from aeroassist_ros.core.mission.runner import build_model
+    from aeroassist_ros.ros.nodes.dynamics import heating_function
 
     scenario = load_scenario('case1')
     model = build_model(scenario.vehicle)
@@ -809,7 +809,7 @@ def test_the_nodes_the_launch_file_describes_run_the_graph(monkeypatch, tmp_path
     SIGINT the others get. The run must finish and leave a complete bag of every step.
     """
     import importlib.util
-    from aeroassist_ros.ros.recorder import dump_yaml
+    from aeroassist_ros.ros.nodes.recorder import dump_yaml
     _stub_launch(monkeypatch)
     monkeypatch.delenv('FASTDDS_DEFAULT_PROFILES_FILE', raising=False)
     monkeypatch.delenv('FASTRTPS_DEFAULT_PROFILES_FILE', raising=False)
@@ -860,8 +860,8 @@ def test_the_nodes_the_launch_file_describes_run_the_graph(monkeypatch, tmp_path
 def test_an_optimal_plan_crosses_the_wire_bit_for_bit():
     """The plan the planner node publishes is the plan the other nodes rebuild, exactly."""
     from aeroassist_ros.ros.convert import joint_trajectory_from_profile
-    from aeroassist_ros.ros.inverse_node import plan_of_profile
-    from aeroassist_ros.ros.planner_node import plan_profile
+    from aeroassist_ros.ros.nodes.inverse import plan_of_profile
+    from aeroassist_ros.ros.nodes.planner import plan_profile
     from rclpy.serialization import deserialize_message, serialize_message
     from trajectory_msgs.msg import JointTrajectory
 

@@ -11,14 +11,14 @@ import math
 
 from aeroassist_ros.core.inverse import InverseConfig, InverseError
 from aeroassist_ros.core.inverse.engine import InverseSimulation
-from aeroassist_ros.core.inverse.run import chattering_index, roll_law_gain, run_inverse, \
-    trimmed_engine
-from aeroassist_ros.core.params import ConfigError
-from aeroassist_ros.core.propagation import (PiecewiseConstantControls, propagate,
-                                             PropagatorConfig)
-from aeroassist_ros.core.pulses import PulseTrain
-from aeroassist_ros.core.runner import build_model, run_inverse_scenario, surface_limits
-from aeroassist_ros.core.scenarios import load_scenario
+from aeroassist_ros.core.inverse.run import (chattering_index, roll_law_gain, run_inverse,
+                                             trimmed_engine)
+from aeroassist_ros.core.config.params import ConfigError
+from aeroassist_ros.core.dynamics.propagation import (PiecewiseConstantControls, propagate,
+                                                      PropagatorConfig)
+from aeroassist_ros.core.inverse.pulses import PulseTrain
+from aeroassist_ros.core.mission.runner import build_model, run_inverse_scenario, surface_limits
+from aeroassist_ros.core.mission.scenarios import load_scenario
 import numpy as np
 import pytest
 
@@ -178,7 +178,7 @@ def _specific_force_E(scenario, model, states, controls):
     C_X, C_Y, C_Z at the state's alpha, beta, Mach, Kn, free-stream temperature and the
     deflections, times q S, rotated with the state's attitude quaternion.
     """
-    from aeroassist_ros.core.frames import dcm_from_quaternion
+    from aeroassist_ros.core.earth.frames import dcm_from_quaternion
     out = model.outputs_along(states)
     temperature = np.asarray(model.atmosphere.properties(out['altitude']).temperature_K,
                              dtype=float)
@@ -230,7 +230,7 @@ def test_inclination_change_equals_the_integrated_lateral_force(runs, name):
     dh/dt = r x f in inertial axes (gravity is central), h = r x v_I; the inclination of
     h(0) + integral of r x f dt must be the run's Delta i.
     """
-    from aeroassist_ros.core.frames import dcm_IE
+    from aeroassist_ros.core.earth.frames import dcm_IE
     scenario, model, states, controls, t = _trajectory(runs, name)
     omega = np.array([0.0, 0.0, model.earth.rotation_rate_rad_s])
     dcm = np.array([np.asarray(dcm_IE(time, model.earth)) for time in t])

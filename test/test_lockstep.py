@@ -10,17 +10,17 @@ u = -k x. The exact discrete solution x_k = x_0 (1 - k dt)^k is the reference.
 import json
 import signal
 
-from aeroassist_ros.analysis.reader import BagReader
-from aeroassist_ros.ros import supervisor as sup
+from aeroassist_ros.bags.reader import BagReader
+from aeroassist_ros.ros.graph import supervisor as sup
 from aeroassist_ros.ros.convert import nanoseconds_from_time
-from aeroassist_ros.ros.demo import plant_solution
+from aeroassist_ros.ros.nodes.demo import plant_solution
 import numpy as np
 import pytest
 import yaml
 
 pytestmark = pytest.mark.ros
-DEMO = 'aeroassist_ros.ros.demo'
-RECORDER = 'aeroassist_ros.ros.recorder'
+DEMO = 'aeroassist_ros.ros.nodes.demo'
+RECORDER = 'aeroassist_ros.ros.nodes.recorder'
 DT_NS = 10_000_000
 TOPICS = ('/state', '/controls', '/clock')
 
@@ -113,7 +113,7 @@ def test_sigint_to_the_supervisor_stops_everything_cleanly(node_processes, tmp_p
                   '--clock-subscribers', '1', '--log-every', '100', '--ros-args', '-p',
                   'real_time_factor:=5.0']},
     ])
-    supervisor = node_processes.start('aeroassist_ros.ros.supervisor', str(run),
+    supervisor = node_processes.start('aeroassist_ros.ros.graph.supervisor', str(run),
                                       name='supervisor')
     wait_for(lambda: '[plant] ' in supervisor.output() and 'step 300' in supervisor.output()
              or not supervisor.alive, 60, supervisor.output)
@@ -140,7 +140,7 @@ def test_a_child_that_dies_ends_the_run_naming_it(node_processes, tmp_path):
         {'name': 'crasher', 'command': [__import__('sys').executable, '-c',
                                         'import sys; print("about to fail"); sys.exit(4)']},
     ])
-    supervisor = node_processes.start('aeroassist_ros.ros.supervisor', str(run),
+    supervisor = node_processes.start('aeroassist_ros.ros.graph.supervisor', str(run),
                                       name='supervisor')
     assert supervisor.wait(60) == 1, supervisor.output()
     out = supervisor.output()

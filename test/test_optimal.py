@@ -13,9 +13,9 @@ deflections at every edge).
 
 import math
 
-from aeroassist_ros.core.params import ConfigError
-from aeroassist_ros.core.planner.scenario import run_optimal_scenario, window_of
-from aeroassist_ros.core.scenarios import load_scenario
+from aeroassist_ros.core.config.params import ConfigError
+from aeroassist_ros.core.mission.optimal import run_optimal_scenario, window_of
+from aeroassist_ros.core.mission.scenarios import load_scenario
 import numpy as np
 import pytest
 

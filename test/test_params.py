@@ -4,7 +4,7 @@
 
 import dataclasses
 
-from aeroassist_ros.core.params import Config, ConfigError, param
+from aeroassist_ros.core.config.params import Config, ConfigError, param
 import pytest
 
 

@@ -4,7 +4,7 @@
 
 import math
 
-from aeroassist_ros.core.params import ConfigError
+from aeroassist_ros.core.config.params import ConfigError
 from aeroassist_ros.core.planner import (BoundaryConstraint, continuation, InitialGuess,
                                          IpoptSettings, make_transcription, multi_start,
                                          MultipleShooting, OcpSolver, OptimalControlProblem,

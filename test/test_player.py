@@ -6,19 +6,19 @@ The bag player: record -> play -> record again gives the same contents, QoS and 
 All nodes are real processes: the demo talker, the recorder, the player.
 """
 
-from aeroassist_ros.analysis.reader import BagReader
-from aeroassist_ros.ros.demo import TALKER_TOPICS
-from aeroassist_ros.ros.player import playback_offsets_s, PlayerConfig
+from aeroassist_ros.bags.reader import BagReader
+from aeroassist_ros.ros.nodes.demo import TALKER_TOPICS
+from aeroassist_ros.ros.nodes.player import playback_offsets_s, PlayerConfig
 import numpy as np
 import pytest
 
 pytestmark = pytest.mark.ros
-RECORDER = 'aeroassist_ros.ros.recorder'
+RECORDER = 'aeroassist_ros.ros.nodes.recorder'
 
 
 def _record_talker(node_processes, bag, topics, count, rate):
     recorder = node_processes.start(RECORDER, '-o', str(bag), *topics, name='recorder-a')
-    talker = node_processes.start('aeroassist_ros.ros.demo', 'talker', '--count', str(count),
+    talker = node_processes.start('aeroassist_ros.ros.nodes.demo', 'talker', '--count', str(count),
                                   '--rate', str(rate), '--wait-on', *topics, name='talker')
     assert talker.wait(60) == 0, talker.output()
     assert recorder.stop() == 0, recorder.output()
@@ -26,7 +26,7 @@ def _record_talker(node_processes, bag, topics, count, rate):
 
 def _play_and_record(node_processes, bag, again, topics, *player_params):
     recorder = node_processes.start(RECORDER, '-o', str(again), *topics, name='recorder-b')
-    player = node_processes.start('aeroassist_ros.ros.player', str(bag), '--ros-args', '-p',
+    player = node_processes.start('aeroassist_ros.ros.nodes.player', str(bag), '--ros-args', '-p',
                                   'min_subscribers:=1', *player_params, name='player')
     assert player.wait(60) == 0, player.output()
     assert recorder.stop() == 0, recorder.output()
@@ -116,7 +116,7 @@ class _FakeNode:
 
 def _write_bag(path, messages):
     """Write a bag of (topic, type, bytes, log time [ns]) in the given (any) order."""
-    from aeroassist_ros.ros.recorder import BagWriter
+    from aeroassist_ros.ros.nodes.recorder import BagWriter
     with BagWriter(path) as writer:
         channels = {}
         for topic, type_name, data, t_ns in messages:
@@ -137,7 +137,7 @@ def test_player_order_content_and_schedule_on_a_virtual_clock(monkeypatch, tmp_p
     """
     from rclpy.serialization import serialize_message
     from std_msgs.msg import String
-    from aeroassist_ros.ros import player as player_module
+    from aeroassist_ros.ros.nodes import player as player_module
     from aeroassist_ros.ros import runtime
     t0 = 1_700_000_000 * 10**9
     stamps = sorted(int(t) for t in t0 + rng.uniform(0.0, 2e9, 60))

@@ -4,7 +4,7 @@
 The MCAP recorder: rosbag2 layout, four independent readers, stop signals, crash recovery.
 
 Real nodes in separate processes: the demo talker publishes a known sequence
-(:func:`aeroassist_ros.ros.demo.talker_messages`) and the recorder records it in another
+(:func:`aeroassist_ros.ros.nodes.demo.talker_messages`) and the recorder records it in another
 process; the bag is then read back with ``mcap`` + ``mcap_ros2``, ``rosbags``, our analysis
 reader and ``rclpy.serialization``, and compared with what was published.
 """
@@ -16,10 +16,10 @@ from pathlib import Path
 import signal
 import sys
 
-from aeroassist_ros.analysis.reader import BagReader
-from aeroassist_ros.ros import recorder as rec
-from aeroassist_ros.ros.demo import talker_messages, TALKER_TOPICS
-from aeroassist_ros.ros.recorder import BagWriter, message_class, repair_bag
+from aeroassist_ros.bags.reader import BagReader
+from aeroassist_ros.ros.nodes import recorder as rec
+from aeroassist_ros.ros.nodes.demo import talker_messages, TALKER_TOPICS
+from aeroassist_ros.ros.nodes.recorder import BagWriter, message_class, repair_bag
 from mcap.exceptions import EndOfFile
 from mcap.reader import make_reader
 from mcap.records import Message
@@ -36,8 +36,8 @@ import yaml
 
 pytestmark = pytest.mark.ros
 SHARE = Path(sys.prefix) / 'share'
-RECORDER = 'aeroassist_ros.ros.recorder'
-TALKER = 'aeroassist_ros.ros.demo'
+RECORDER = 'aeroassist_ros.ros.nodes.recorder'
+TALKER = 'aeroassist_ros.ros.nodes.demo'
 
 
 def _floats(values):

@@ -9,7 +9,7 @@ NED/FRD), not taken from the module's output.
 
 import math
 
-from aeroassist_ros.core.constants import EARTH_RADIUS_M, EARTH_ROTATION_RATE_RAD_S
+from aeroassist_ros.core.earth.constants import EARTH_RADIUS_M, EARTH_ROTATION_RATE_RAD_S
 from aeroassist_ros.ros import convert as cv
 from builtin_interfaces.msg import Time
 from nav_msgs.msg import Odometry
@@ -351,7 +351,7 @@ def test_a_codec_refuses_values_that_are_not_one_block():
 
 
 def test_odometry_of_a_core_state_equals_the_checked_path():
-    from aeroassist_ros.core.frames import dcm_from_quaternion
+    from aeroassist_ros.core.earth.frames import dcm_from_quaternion
     rng = np.random.default_rng(11)
     for _ in range(50):
         q = rng.normal(size=4)

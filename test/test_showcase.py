@@ -9,7 +9,7 @@ calibrated Kn(80 km) = 0.07 (the rarefied variant) (L/D)max falls by more than h
 """
 
 from aeroassist_ros.cli import main
-from aeroassist_ros.core.showcase import format_showcase, showcase, VARIANTS
+from aeroassist_ros.core.mission.showcase import format_showcase, showcase, VARIANTS
 import pytest
 
 

@@ -5,11 +5,10 @@
 import functools
 import math
 
-from aeroassist_ros.core.params import ConfigError
-from aeroassist_ros.core.planner import (continuation, MultipleShooting, OcpSolver,
-                                         RadauCollocation)
-from aeroassist_ros.core.planner import shuttle
-from aeroassist_ros.core.planner.shuttle import final_latitude_deg, ShuttleSettings
+from aeroassist_ros.core.config.params import ConfigError
+from aeroassist_ros.core.planner import continuation, MultipleShooting, OcpSolver, RadauCollocation
+from aeroassist_ros.core.planner.problems import shuttle
+from aeroassist_ros.core.planner.problems.shuttle import final_latitude_deg, ShuttleSettings
 import casadi as ca
 import numpy as np
 import pytest

@@ -49,8 +49,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .series import AnalysisError, display_label, RunData, Series  # noqa: E402
-from ..core.params import Config, param  # noqa: E402
+from .run_data import AnalysisError, display_label, RunData, Series
+from ..core.config.params import Config, param
 
 __all__ = ['FIGURE_OF_SCENARIO', 'FigureStyle', 'crossover', 'figure_case1', 'figure_case2',
            'figure_case3', 'figure_heating', 'figure_optimal', 'figure_overview',
@@ -781,7 +781,7 @@ def figure_tornado(rows: Sequence[Mapping[str, Any]],
     Parameters
     ----------
     rows
-        Rows of :func:`aeroassist_ros.core.planner.sensitivity.sensitivity_study`
+        Rows of :func:`aeroassist_ros.core.mission.sensitivity.sensitivity_study`
         (``delta_i_deg``, ``factor``, ``case``, ``propellant_fraction``, ``change``); the
         baseline row of each Δi_f gives the panel's reference value; a case without a plan is
         drawn as a cross at zero and labelled "no plan".

@@ -10,7 +10,7 @@ Usage (from the repository root)::
 
 Runs ``case1``, ``case1_onoff``, ``case2``, ``case3_nominal``, ``case3_redundant`` (and the
 optimal scenarios ``optimal_5deg``, ``optimal_10deg`` when they are in ``config/scenarios``)
-with :func:`aeroassist_ros.core.runner.run_scenario` into a work folder (a temporary one unless
+with :func:`aeroassist_ros.core.mission.runner.run_scenario` into a work folder (a temporary one unless
 ``--work`` is given), then writes the paper's figures (``fig2_case1``, ``fig3_case2``,
 ``fig4_case3``, ``fig5a_optimal_5deg``, ``fig5b_optimal_10deg``) and, with ``--extras``, the
 heating and tracking figures. ``--sweep FILE`` adds ``sweep`` from a Δi sweep file (columns
@@ -30,7 +30,7 @@ import tempfile
 
 from .figures import figure_sweep, figures_for_runs, read_sweep, save_figure
 from .report import build_report
-from .series import AnalysisError, RunData
+from .run_data import AnalysisError, RunData
 
 __all__ = ['DEFAULT_SCENARIOS', 'OPTIONAL_SCENARIOS', 'main', 'make_gallery']
 
@@ -41,7 +41,7 @@ OPTIONAL_SCENARIOS = ('optimal_5deg', 'optimal_10deg')
 
 
 def _available(names: Sequence[str]) -> list[str]:
-    from ..core.scenarios import list_scenarios
+    from ..core.mission.scenarios import list_scenarios
     known = {name for name, _ in list_scenarios()}
     return [n for n in names if n in known]
 
@@ -76,7 +76,7 @@ def make_gallery(out_dir: str | Path, scenarios: Sequence[str] | None = None,
         No progress lines.
 
     """
-    from ..core.runner import run_scenario
+    from ..core.mission.runner import run_scenario
     names = list(scenarios) if scenarios else (list(DEFAULT_SCENARIOS)
                                                + _available(OPTIONAL_SCENARIOS))
     out = Path(out_dir)
@@ -134,7 +134,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument('--quiet', action='store_true')
     args = parser.parse_args(argv)
     from ..core.inverse import InverseError
-    from ..core.params import ConfigError
+    from ..core.config.params import ConfigError
     try:
         files = make_gallery(args.out, args.scenarios, args.work,
                              [f.strip() for f in args.formats.split(',') if f.strip()],

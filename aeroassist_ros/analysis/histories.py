@@ -23,7 +23,7 @@ the same way for both. Mapping from the topics of the graph (docs/ros.md):
     ``state/<output>`` for each desired output (the roll-rate law: ``state/roll_rate``).
 
 Nothing here imports ROS: the bag is decoded from the definitions stored in it
-(:class:`~aeroassist_ros.analysis.reader.BagReader`).
+(:class:`~aeroassist_ros.bags.reader.BagReader`).
 """
 
 from __future__ import annotations
@@ -34,8 +34,8 @@ from typing import Any
 
 import numpy as np
 
-from .reader import BagReader
-from ..core.eom.rigid_body import RIGID_BODY_STATES
+from ..bags.reader import BagReader
+from ..core.dynamics.rigid_body import RIGID_BODY_STATES
 
 __all__ = ['ACHIEVED_OUTPUT', 'GraphBag', 'NodeStatus', 'histories_from_bag', 'read_graph_bag']
 

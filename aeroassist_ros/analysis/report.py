@@ -33,8 +33,8 @@ from typing import Any
 
 import numpy as np
 
-from .series import AnalysisError, RunData
-from ..core.params import Config, load_yaml, param
+from .run_data import AnalysisError, RunData
+from ..core.config.params import Config, load_yaml, param
 
 __all__ = ['Check', 'ComparisonRow', 'ReportConfig', 'build_report', 'check_run',
            'comparison_rows', 'format_comparison', 'paper_rows', 'report_for_run_dir',

@@ -52,15 +52,15 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Read the runs, write the figures and ``report.md``, print where they are."""
     from ..analysis.report import check_run, FAIL, write_report
-    from ..analysis.series import AnalysisError, find_runs, RunData
+    from ..analysis.run_data import AnalysisError, find_runs, RunData
     formats = tuple(f.strip().lower() for f in args.formats.split(',') if f.strip())
     unknown = [f for f in formats if f not in ('png', 'svg', 'pdf')]
     if unknown or not formats:
         print(f'aeroassist analyze: --formats {args.formats!r}: use png, svg and/or pdf',
               file=sys.stderr)
         return 2
-    from ..core.params import ConfigError
-    from ..core.resources import writable_directory
+    from ..core.config.params import ConfigError
+    from ..core.config.resources import writable_directory
     try:
         writable_directory(args.out)
     except ConfigError as error:

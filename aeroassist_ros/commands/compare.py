@@ -41,7 +41,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     """Read both runs and print their comparison."""
     from ..analysis.report import comparison_rows, format_comparison
-    from ..analysis.series import AnalysisError, find_runs, RunData
+    from ..analysis.run_data import AnalysisError, find_runs, RunData
     try:
         runs = []
         for path in (args.a, args.b):

@@ -4,14 +4,14 @@
 ``aeroassist plan --delta-i-deg X [--out DIR] [--set KEY=VALUE ...]``: the planner alone.
 
 Plans the minimum-propellant aeroassisted plane change to Delta i_f = X deg
-(:class:`~aeroassist_ros.core.planner.plane_change.PlaneChangePlanner`, settings from
+(:class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangePlanner`, settings from
 ``config/planner/plane_change.yaml`` and the ``--set`` overrides), re-integrates it with the
 independent propagator (unless ``--no-check``), prints a short summary and writes into DIR
 (default ``plan_<X>deg``):
 
 ``summary.json``
     The summary of ``PlaneChangeResult.summary()``
-    (:mod:`aeroassist_ros.core.planner.plane_change_result`; DESIGN.md section 7 keys, SI
+    (:mod:`aeroassist_ros.core.planner.problems.plane_change_result`; DESIGN.md section 7 keys, SI
     unless the name says otherwise): ``propellant_fraction``, ``delta_i_final_deg``,
     ``max_heat_rate_W_cm2``, ``max_wall_temperature_K``,
     ``final_orbit`` (``radius_m`` = semi-major axis, ``eccentricity``, ``inclination_deg``, from
@@ -29,7 +29,7 @@ independent propagator (unless ``--no-check``), prints a short summary and write
     ``wall_temperature_K``, ``lift_to_drag``, ``max_lift_to_drag`` and
     ``alpha_max_lift_to_drag_rad`` (NaN outside the pass), ``mach``, ``knudsen``,
     ``dynamic_pressure_Pa``. Units: ``PROFILE_UNITS`` of
-    :mod:`aeroassist_ros.core.planner.plane_change_result`. Read with
+    :mod:`aeroassist_ros.core.planner.problems.plane_change_result`. Read with
     ``numpy.load('profiles.npz')``.
 
 Exit codes: 0 planned and checked, 1 planned but the re-integration check failed (files are
@@ -89,9 +89,9 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
     """
     from ..progress import Progress
     from ..analysis.figures import crossover, figure_sweep, save_figure
-    from ..core.params import ConfigError
-    from ..core.planner.plane_change import PlaneChangePlanner
-    from ..core.resources import writable_directory
+    from ..core.config.params import ConfigError
+    from ..core.planner.problems.plane_change import PlaneChangePlanner
+    from ..core.config.resources import writable_directory
     try:
         values = [float(v) for v in str(args.sweep).split(',') if v.strip()]
     except ValueError:
@@ -156,12 +156,12 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
 def run(args: argparse.Namespace) -> int:
     """Plan, check, write ``summary.json`` and ``profiles.npz``, print a summary."""
     from ..progress import Progress
-    from ..core.params import ConfigError
-    from ..core.resources import writable_directory
-    from ..core.planner.plane_change import (load_plane_change_config, PlaneChangePlanner,
-                                             PlaneChangeUnreachable)
+    from ..core.config.params import ConfigError
+    from ..core.config.resources import writable_directory
+    from ..core.planner.problems.plane_change import (load_plane_change_config, PlaneChangePlanner,
+                                                      PlaneChangeUnreachable)
     from ..core.planner.solve import PlannerError
-    from ..core.vehicle import load_vehicle
+    from ..core.models.vehicle import load_vehicle
     try:
         config = load_plane_change_config(str(args.config) if args.config else None,
                                           list(args.overrides))

@@ -4,7 +4,7 @@
 ``aeroassist sensitivity [--delta-i-deg X ...] [--out DIR] [--set KEY=VALUE ...]``.
 
 The optimum's sensitivity to the modelling choices the paper leaves open
-(:mod:`aeroassist_ros.core.planner.sensitivity`): the Knudsen reference length, the nose
+(:mod:`aeroassist_ros.core.mission.sensitivity`): the Knudsen reference length, the nose
 radius, the emissivity, which heating limits bind and the reading of Table 1's rolling moment,
 each changed alone from the default vehicle, for each Delta i_f (default 5 and 10 deg).
 Writes into DIR (default ``sensitivity``):
@@ -83,9 +83,10 @@ def write_table(rows: list[dict[str, Any]], out: Path) -> tuple[Path, Path]:
 def run(args: argparse.Namespace) -> int:
     """Run the study, write the table and the tornado chart, print the table."""
     from ..analysis.figures import figure_tornado, save_figure
-    from ..core.params import ConfigError
-    from ..core.planner.plane_change import load_plane_change_config, PlaneChangeUnreachable
-    from ..core.planner.sensitivity import SENSITIVITY_CASES, sensitivity_study
+    from ..core.config.params import ConfigError
+    from ..core.planner.problems.plane_change import (load_plane_change_config,
+                                                      PlaneChangeUnreachable)
+    from ..core.mission.sensitivity import SENSITIVITY_CASES, sensitivity_study
     try:
         config = load_plane_change_config(None, list(args.overrides))
     except ConfigError as error:

@@ -18,7 +18,7 @@ Modules:
 - :mod:`.demo` -- small demonstration nodes (a talker, a toy lockstep plant and controller) used
   by the tests and the benchmarks.
 
-Bags are read without ROS by :mod:`aeroassist_ros.analysis.reader`.
+Bags are read without ROS by :mod:`aeroassist_ros.bags.reader`.
 
 :func:`ros_environment` gives a process what rclpy needs from the interpreter's own prefix
 (the virtual environment holding the ROS 2 wheels is an ament prefix), so the executables work

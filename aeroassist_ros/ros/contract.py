@@ -6,7 +6,7 @@ The wire contract of the node graph: node names, topics, types, QoS and vector l
 One table (:data:`TOPICS`) says which node publishes what, with which type and QoS; the nodes,
 the graph runner, the launch file's recorder arguments, the bag analysis and the documentation
 all read it from here. Topic names are relative except ``/clock``: a graph in a namespace
-gets ``__ns`` and ``/clock`` remapped into it (:func:`aeroassist_ros.ros.graph.
+gets ``__ns`` and ``/clock`` remapped into it (:func:`aeroassist_ros.ros.graph.run.
 namespace_arguments`). Everything is SI and radians (REP-103); frames are named in :mod:`.convert`.
 
 QoS
@@ -32,7 +32,7 @@ from typing import Any, NamedTuple
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from ..core.eom.rigid_body import RIGID_BODY_CONTROLS, RIGID_BODY_STATES
+from ..core.dynamics.rigid_body import RIGID_BODY_CONTROLS, RIGID_BODY_STATES
 
 __all__ = ['NODES', 'Topic', 'TOPICS', 'STATE_VECTOR_NAMES', 'control_names',
            'FLIGHT_EXTRA_NAMES', 'SATURATION_LIMITS', 'PLAN_JOINTS', 'PLAN_REQUIRED',
@@ -99,7 +99,7 @@ SATURATION_LIMITS = ('thrust_min', 'thrust_max', 'propellant', 'elevator', 'aile
 
 
 #: ``guidance/profile`` of an optimal scenario: joint name -> the planner profile it carries
-#: (:data:`aeroassist_ros.core.planner.plane_change_result.PROFILE_UNITS`), SI, on the plan's
+#: (:data:`aeroassist_ros.core.planner.problems.plane_change_result.PROFILE_UNITS`), SI, on the plan's
 #: time axis (0 at the deorbit impulse). ``time`` repeats ``time_from_start`` exactly (ROS
 #: durations are whole nanoseconds), so the nodes rebuild the plan's arrays bit for bit. The
 #: joints after ``time`` are published when the plan has them, finite ((L/D)max is NaN in the

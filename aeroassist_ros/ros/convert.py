@@ -65,7 +65,7 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import JointState, NavSatFix, NavSatStatus
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from ..core.constants import EARTH_ROTATION_RATE_RAD_S
+from ..core.earth.constants import EARTH_ROTATION_RATE_RAD_S
 
 __all__ = [
     'NS_PER_S', 'EARTH_FRAME', 'BODY_FRAME', 'FLU_FROM_FRD', 'ENU_FROM_NED',
@@ -224,13 +224,13 @@ def _serialize_plain_cdr(msg: Any) -> bytes:
     Little-endian plain CDR of a message object, exact length, zero padding.
 
     By ``mcap_ros2``'s serializer, from the type's definition as rosbag2 stores it
-    (:func:`aeroassist_ros.ros.recorder.message_definition`). rclpy's own
+    (:func:`aeroassist_ros.ros.nodes.recorder.message_definition`). rclpy's own
     ``serialize_message`` is not used for templates: its buffer carries uninitialized padding
     and trailing bytes.
     """
     from mcap_ros2._dynamic import serialize_dynamic
 
-    from .recorder import message_definition
+    from .nodes.recorder import message_definition
     module = type(msg).__module__.split('.')
     type_name = f'{module[0]}/{module[1]}/{type(msg).__name__}'
     encoding, text = message_definition(type_name)
@@ -795,7 +795,7 @@ def odometry_values_of_state(x: np.ndarray, *,
     about x, so the ROS quaternion (x, y, z, w) is (q0, q3, -q2, -q1), with w >= 0. Equal to
     the checked path to rounding (a test compares them).
     """
-    from ..core.frames import dcm_from_quaternion as dcm_of_core_quaternion
+    from ..core.earth.frames import dcm_from_quaternion as dcm_of_core_quaternion
     q = x[6:10] / math.sqrt(float(x[6:10] @ x[6:10]))
     dcm_BE = np.asarray(dcm_of_core_quaternion(q), dtype=float)
     values = np.zeros(ODOMETRY_VALUES)

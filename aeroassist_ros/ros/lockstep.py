@@ -42,9 +42,9 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rosgraph_msgs.msg import Clock
 
 from . import runtime
-from .convert import clock_codec, nanoseconds_from_time, NS_PER_S, seconds_from_nanoseconds, \
-    stamp_of_cdr
-from ..core.params import Config, param
+from .convert import (clock_codec, nanoseconds_from_time, NS_PER_S, seconds_from_nanoseconds,
+                      stamp_of_cdr)
+from ..core.config.params import Config, param
 
 __all__ = ['LockstepConfig', 'LockstepError', 'LockstepTimeout', 'LockstepServer',
            'LockstepClient', 'lockstep_qos']

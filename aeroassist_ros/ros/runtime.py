@@ -15,7 +15,7 @@ Process plumbing shared by the package's node executables.
   limits rclpy executors to a few thousand messages per second. rclpy has no public wait-set
   API, so :func:`_rcl_wait_set` is the package's one use of rclpy's C extension (the same
   ``WaitSet`` signature in rclpy 7.x, Jazzy, and 9.x, Kilted; the test suite runs it on both).
-- :func:`declare_config` declares a core :class:`~aeroassist_ros.core.params.Config` as ROS
+- :func:`declare_config` declares a core :class:`~aeroassist_ros.core.config.params.Config` as ROS
   parameters (one per declared value, with unit, range and description) and builds it back
   from their values; :class:`ConfigParameters` also validates later sets of its dynamic ones.
 - :func:`declare_scenario` declares the scenario of a graph node (name, overrides and every
@@ -43,7 +43,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.subscription import Subscription
 
 from . import ros_environment
-from ..core.params import Config, ConfigError
+from ..core.config.params import Config, ConfigError
 
 __all__ = ['StopRequest', 'MatchTimeout', 'PublishTimeout', 'init', 'shutdown', 'wait_until',
            'wait_for_matched', 'publish_reliably', 'Inbox', 'declare_config', 'ConfigParameters',
@@ -415,7 +415,7 @@ def declare_scenario(node: Node, default: str = 'case3_nominal') -> Any:
 
     ``scenario`` (name or YAML path) and ``overrides`` (``KEY=VALUE`` strings, the ``--set``
     of ``aeroassist run``) select and modify it, exactly as
-    :func:`aeroassist_ros.core.scenarios.load_scenario`; then every value of the scenario's
+    :func:`aeroassist_ros.core.mission.scenarios.load_scenario`; then every value of the scenario's
     configuration (``inverse.step_s`` ...) is declared as a read-only parameter whose default
     is the loaded value, so ``ros2 param get`` shows what the node uses, and a value given with
     ``-p`` or a parameters file takes precedence (it is one more override).
@@ -423,7 +423,7 @@ def declare_scenario(node: Node, default: str = 'case3_nominal') -> Any:
     Returns
     -------
     Scenario
-        The loaded scenario (:class:`aeroassist_ros.core.scenarios.Scenario`).
+        The loaded scenario (:class:`aeroassist_ros.core.mission.scenarios.Scenario`).
 
     Raises
     ------
@@ -431,8 +431,8 @@ def declare_scenario(node: Node, default: str = 'case3_nominal') -> Any:
         Naming the parameter or the override, and the reason.
 
     """
-    from ..core.params import _parse_assignments
-    from ..core.scenarios import load_scenario
+    from ..core.config.params import _parse_assignments
+    from ..core.mission.scenarios import load_scenario
 
     where = f'ROS parameters of {node.get_name()}'
     name: Any = node.declare_parameter('scenario', default, ParameterDescriptor(

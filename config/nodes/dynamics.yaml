@@ -1,4 +1,4 @@
-# Parameters of the dynamics node (aeroassist_ros.ros.dynamics_node), which owns sim time and
+# Parameters of the dynamics node (aeroassist_ros.ros.nodes.dynamics), which owns sim time and
 # runs the lockstep. Scenario as for trajectory_planner. Times in seconds.
 /**/dynamics:
   ros__parameters:

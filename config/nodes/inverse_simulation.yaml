@@ -1,4 +1,4 @@
-# Parameters of the inverse_simulation node (aeroassist_ros.ros.inverse_node). Scenario as for
+# Parameters of the inverse_simulation node (aeroassist_ros.ros.nodes.inverse). Scenario as for
 # trajectory_planner; the lockstep timeouts are those of the lockstep client. Times in seconds.
 /**/inverse_simulation:
   ros__parameters:

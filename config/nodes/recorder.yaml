@@ -1,4 +1,4 @@
-# Parameters of the recorder node (aeroassist_ros.ros.recorder.RecorderConfig), as used by the
+# Parameters of the recorder node (aeroassist_ros.ros.nodes.recorder.RecorderConfig), as used by the
 # node graph. Sizes in bytes, times in seconds. `ros2 run aeroassist_ros recorder --help`.
 /**/recorder:
   ros__parameters:

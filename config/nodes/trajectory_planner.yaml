@@ -1,4 +1,4 @@
-# Parameters of the trajectory_planner node (aeroassist_ros.ros.planner_node). The scenario is
+# Parameters of the trajectory_planner node (aeroassist_ros.ros.nodes.planner). The scenario is
 # chosen with `scenario` (a name in config/scenarios or a YAML path) and `overrides` (KEY=VALUE
 # strings, as `aeroassist run --set`); every value of the scenario is also a parameter
 # (inverse.step_s ...). Times in seconds.

@@ -1,7 +1,7 @@
 # Reference spacecraft of the paper (Fig. 1, Table 1): mass properties, propulsion,
 # aerodynamics, reference panel geometry, control surfaces and heating limits.
 # SI units unless the key names another (deg, W/cm^2). Every key is declared, with its unit,
-# range and meaning, in aeroassist_ros/core/vehicle.py; absent keys take those defaults.
+# range and meaning, in aeroassist_ros/core/models/vehicle.py; absent keys take those defaults.
 name: reference_spacecraft
 description: Reference spacecraft of the paper (Fig. 1, Table 1)
 
@@ -46,7 +46,7 @@ aerodynamics:
   table_freestream_temperature_K: 198.64  # US76 at 80 km
   extension_blend_deg: 5.0
 
-geometry:                     # stand-in panel geometry, see core/aero/panels.py
+geometry:                     # stand-in panel geometry, see core/models/aero/panels.py
   nose_height_m: 0.35
   base_height_m: 1.6
   cg_from_nose_m: 5.45

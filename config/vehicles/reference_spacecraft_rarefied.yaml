@@ -4,7 +4,7 @@
 # Kn = lambda / L of reference_spacecraft.yaml ((L/D)max 1.88 at 75 km, 0.60 at 90 km); kept
 # for sensitivity studies (aeroassist sensitivity, --vehicle reference_spacecraft_rarefied).
 # SI units unless the key names another (deg, W/cm^2). Every key is declared, with its unit,
-# range and meaning, in aeroassist_ros/core/vehicle.py; absent keys take those defaults.
+# range and meaning, in aeroassist_ros/core/models/vehicle.py; absent keys take those defaults.
 name: reference_spacecraft_rarefied
 description: Reference spacecraft, Kn calibrated to 0.07 at 80 km (l_ref = 6.3 cm)
 
@@ -45,7 +45,7 @@ aerodynamics:
   table_freestream_temperature_K: 198.64  # US76 at 80 km
   extension_blend_deg: 5.0
 
-geometry:                     # stand-in panel geometry, see core/aero/panels.py
+geometry:                     # stand-in panel geometry, see core/models/aero/panels.py
   nose_height_m: 0.35
   base_height_m: 1.6
   cg_from_nose_m: 5.45

@@ -22,12 +22,12 @@ import numpy as np
 
 from .config import InverseConfig
 from .engine import InverseSimulation
-from ..compiled import compile_function
-from ..eom.common import BufferedFunction
-from ..eom.rigid_body import RigidBodyModel
-from ..interfaces import AtmosphereModel
-from ..propagation import discrete_step_function
-from ..pulses import PulseTrain
+from ..numerics.compiled import compile_function
+from ..dynamics.common import BufferedFunction
+from ..dynamics.rigid_body import RigidBodyModel
+from ..models.interfaces import AtmosphereModel
+from ..dynamics.propagation import discrete_step_function
+from .pulses import PulseTrain
 
 __all__ = ['InverseRun', 'StepIntegrator', 'trimmed_engine', 'run_inverse', 'chattering_index']
 

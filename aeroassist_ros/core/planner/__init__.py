@@ -24,8 +24,7 @@ the Mayer term. The target inclination change and the heat limits are constants,
 several entry steepnesses and thrust placements on one built solver.
 """
 
-from .ocp import (BoundaryConstraint, InitialGuess, OptimalControlProblem, PathConstraint,
-                  Variable)
+from .ocp import BoundaryConstraint, InitialGuess, OptimalControlProblem, PathConstraint, Variable
 from .solution import OcpSolution
 from .solve import IpoptSettings, OcpSolver, PlannerError, PlannerSettings, solve_ocp
 from .strategies import Attempt, continuation, multi_start, MultiStartResult

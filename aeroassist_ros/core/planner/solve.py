@@ -23,9 +23,9 @@ import numpy as np
 
 from .ocp import function_name, InitialGuess, OptimalControlProblem
 from .solution import OcpSolution
-from .transcription import (DiscreteProblem, make_transcription, RadauCollocation,
-                            Transcription, TranscriptionSettings)
-from ..params import Config, param
+from .transcription import (DiscreteProblem, make_transcription, RadauCollocation, Transcription,
+                            TranscriptionSettings)
+from ..config.params import Config, param
 
 
 __all__ = ['IpoptSettings', 'OcpSolver', 'PlannerError', 'PlannerSettings', 'solve_ocp']

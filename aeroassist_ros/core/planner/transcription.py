@@ -30,7 +30,7 @@ import casadi as ca
 import numpy as np
 
 from .ocp import InitialGuess, OptimalControlProblem
-from ..params import Config, ConfigError, param
+from ..config.params import Config, ConfigError, param
 
 
 __all__ = ['DiscreteProblem', 'MultipleShooting', 'RadauCollocation', 'Transcription',

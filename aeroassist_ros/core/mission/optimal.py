@@ -1,0 +1,233 @@
+# Copyright 2026 aeroassist_ros maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The ``optimal`` scenarios: plan the plane change, then inverse-simulate its atmospheric pass.
+
+The planner (:class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangePlanner`) gives the
+minimum-propellant c.g. trajectory on the whole timeline (deorbit impulse at t = 0, coast,
+atmospheric pass, coast, circularization impulse). The inverse simulation then finds the
+controls (delta_T or nu_T, delta_e, delta_a, delta_r) that make the full 6-DOF vehicle fly the
+optimal alpha(t), sigma(t) and V(t) (the paper's redundant problem: three outputs, four
+controls, J = delta_r^2 + delta_a^2 + beta^2 locally minimum), over the part of the pass where
+the surfaces have authority: from the first to the last time the planned dynamic pressure
+reaches ``window_dynamic_pressure_Pa`` (every thrust arc must lie inside, or the scenario is
+refused). Outside that window the vehicle coasts in near vacuum, where aerodynamic surfaces
+cannot move the attitude (a real vehicle would use its reaction-control system, which neither
+the paper nor this package models).
+
+Histories (:mod:`aeroassist_ros.core.mission.histories`) are on the paper's time axis (``t`` is the
+inverse-simulation time plus the window start) and also carry the plan: ``plan/<name>`` for
+every planner profile (``plan/time_s``, ``plan/altitude_m``, ``plan/angle_of_attack_rad``,
+``plan/lift_to_drag``, ``plan/max_lift_to_drag``, ``plan/alpha_max_lift_to_drag_rad``, ...).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+import dataclasses
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from ..planner.problems.plane_change import PlaneChangeConfig, PlaneChangePlanner
+from ..earth.frames import DEFAULT_EARTH, Earth
+from .histories import from_inverse_run
+from ..inverse.config import AttitudeGains, CostConfig, InverseConfig
+from ..inverse.run import run_inverse
+from ..config.params import Config, ConfigError, param
+from .scenarios import ScenarioHeader
+from .summary import final_orbit, summarize
+
+__all__ = ['OptimalInverseSettings', 'OptimalScenario', 'inverse_config_for_plan',
+           'pass_summary', 'plan_profiles', 'run_optimal_scenario', 'window_of']
+
+#: Planner profile -> inverse-simulation output (SI on both sides).
+_PROFILE_OUTPUTS = {'angle_of_attack_rad': 'angle_of_attack', 'bank_angle_rad': 'bank_angle',
+                    'speed_m_s': 'speed'}
+
+
+@dataclasses.dataclass(frozen=True)
+class OptimalInverseSettings(Config):
+    """How the optimal trajectory is inverse-simulated."""
+
+    step_s: float = param(0.1, unit='s', minimum=1e-3, maximum=10.0,
+                          description='Inverse-simulation step')
+    integration_substeps: int = param(4, unit='1', minimum=1, maximum=1000,
+                                      description='Runge-Kutta 4 substeps per step')
+    thrust_mode: str = param('continuous', unit='', choices=('continuous', 'pulses'),
+                             description='Thrust as a level delta_T or on-off pulses at nu_T')
+    window_dynamic_pressure_Pa: float = param(
+        100.0, unit='Pa', minimum=0.1,
+        description='The pass is inverse-simulated where the planned dynamic pressure exceeds '
+                    'this (the surfaces have authority: at 10 Pa the planned alpha changes '
+                    'faster than the surfaces can turn the vehicle); widened to contain every '
+                    'thrust arc')
+    speed_bandwidth_rad_s: float = param(
+        0.2, unit='rad/s', minimum=0.0, maximum=100.0,
+        description='Error-dynamics bandwidth of the speed output V_opt')
+    attitude: AttitudeGains = dataclasses.field(default_factory=AttitudeGains)
+    cost: CostConfig = dataclasses.field(default_factory=CostConfig)
+    compile: bool = param(True, unit='',  # noqa: A003 (the configuration key users set)
+                          description='Compile the per-step functions to C (cached on disk)')
+
+
+@dataclasses.dataclass(frozen=True)
+class OptimalScenario(ScenarioHeader):
+    """An optimal plane change: the planner's settings and the inverse simulation's."""
+
+    KIND = 'optimal scenario'
+
+    kind: str = param('optimal', unit='', choices=('optimal',), description='Scenario kind')
+    planner: PlaneChangeConfig = dataclasses.field(default_factory=PlaneChangeConfig)
+    inverse: OptimalInverseSettings = dataclasses.field(default_factory=OptimalInverseSettings)
+
+
+def window_of(profiles: dict[str, np.ndarray], threshold_Pa: float,
+              minimum_Pa: float = 10.0) -> tuple[float, float]:
+    """
+    Return the inverse-simulation window: where the planned dynamic pressure is high enough.
+
+    From the first to the last time the dynamic pressure reaches ``threshold_Pa``, widened to
+    contain every thrust arc (the surfaces must orient the thrust); the dynamic pressure at
+    the window's ends must still reach ``minimum_Pa``.
+
+    Raises
+    ------
+    ConfigError
+        When the dynamic pressure never reaches the threshold, or a thrust arc reaches into
+        air thinner than ``minimum_Pa`` (the surfaces could not orient the thrust there).
+
+    """
+    t = profiles['time_s']
+    pressure = profiles['dynamic_pressure_Pa']
+    above = np.flatnonzero(pressure >= threshold_Pa)
+    if above.size == 0:
+        raise ConfigError(f'inverse.window_dynamic_pressure_Pa: the planned dynamic pressure '
+                          f'never reaches {threshold_Pa:g} Pa (peak '
+                          f'{float(np.max(pressure)):.3g} Pa)')
+    first, last = int(above[0]), int(above[-1])
+    thrusting = np.flatnonzero(profiles['thrust_N'] > 1.0)
+    if thrusting.size:
+        first, last = min(first, int(thrusting[0])), max(last, int(thrusting[-1]))
+    for index in (first, last):
+        if pressure[index] < minimum_Pa:
+            raise ConfigError(f'inverse.window_dynamic_pressure_Pa: the plan thrusts at '
+                              f'{t[index]:.1f} s where the dynamic pressure is only '
+                              f'{pressure[index]:.3g} Pa (< {minimum_Pa:g} Pa): the surfaces '
+                              'cannot orient the thrust there')
+    return float(t[first]), float(t[last])
+
+
+def plan_profiles(profiles: dict[str, np.ndarray], start_s: float,
+                  end_s: float) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Return samples of alpha_opt, sigma_opt, V_opt on the window's time axis (0 at start)."""
+    t = profiles['time_s']
+    keep = (t >= start_s - 60.0) & (t <= end_s + 60.0) & (profiles['phase'] == 1)
+    _, unique = np.unique(t[keep], return_index=True)
+    times = t[keep][unique] - start_s
+    out = {}
+    for key, output in _PROFILE_OUTPUTS.items():
+        values = profiles[key][keep][unique]
+        if output == 'bank_angle':
+            values = np.unwrap(values)
+        out[output] = (times, values)
+    return out
+
+
+def inverse_config_for_plan(settings: OptimalInverseSettings, profiles: dict[str, np.ndarray],
+                            start_s: float, end_s: float) -> InverseConfig:
+    """Return the paper's redundant inverse problem for the window [start_s, end_s] of a plan."""
+    t = profiles['time_s']
+
+    def at(key: str) -> float:
+        return float(np.interp(start_s, t, profiles[key]))
+    initial = {'altitude_m': at('altitude_m'), 'speed_m_s': at('speed_m_s'),
+               'latitude_deg': math.degrees(at('latitude_rad')),
+               'longitude_deg': math.degrees(at('longitude_rad')),
+               'heading_deg': math.degrees(at('heading_rad')),
+               'flight_path_angle_deg': math.degrees(at('flight_path_angle_rad')),
+               'mass_kg': at('mass_kg')}
+    outputs: dict[str, dict[str, Any]] = {name: {'law': 'profile'}
+                                          for name in _PROFILE_OUTPUTS.values()}
+    outputs['speed']['bandwidth_rad_s'] = settings.speed_bandwidth_rad_s
+    steps = max(1, int(math.floor((end_s - start_s) / settings.step_s)))
+    return InverseConfig.from_mapping({
+        'duration_s': steps * settings.step_s, 'step_s': settings.step_s,
+        'integration_substeps': settings.integration_substeps, 'initial': initial,
+        'outputs': outputs, 'controls': {'thrust_mode': settings.thrust_mode},
+        'cost': settings.cost.to_mapping(), 'attitude': settings.attitude.to_mapping(),
+        'compile': settings.compile}, source='optimal scenario')
+
+
+def pass_summary(inner: dict[str, Any], start_s: float, duration_s: float,
+                 window_dynamic_pressure_Pa: float, final_state: np.ndarray,
+                 earth: Earth = DEFAULT_EARTH) -> dict[str, Any]:
+    """
+    Summarize the inverse-simulated pass: the ``inverse`` part of an optimal run's summary.
+
+    ``inner`` is the pass's own summary (:func:`aeroassist_ros.core.mission.summary.summarize`), the
+    window starts at ``start_s`` [s] on the plan's time axis and lasts ``duration_s`` [s];
+    ``final_state`` is the 6-DOF state at its end (its orbit is the exit orbit). Shared by the
+    core-only run and the node graph, so both summaries have the same keys.
+    """
+    return {
+        'window_s': [start_s, start_s + duration_s],
+        'window_dynamic_pressure_Pa': window_dynamic_pressure_Pa,
+        'propellant_kg': inner['propellant_kg'],
+        'control_extremes': inner['control_extremes'],
+        'chattering_index': inner['chattering_index'],
+        'saturated_steps': inner['saturated_steps'],
+        'cost_integral': inner.get('cost_integral', 0.0),
+        'max_heat_rate_W_cm2': inner['max_heat_rate_W_cm2'],
+        'max_wall_temperature_K': inner['max_wall_temperature_K'],
+        'exit_orbit': final_orbit(final_state, earth),
+    }
+
+
+def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None] | None = None,
+                         plan: Any = None) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """
+    Plan (unless ``plan`` is given), inverse-simulate the pass; return (histories, summary).
+
+    The summary is the planner's (``propellant_fraction`` of the whole maneuver, impulses,
+    thrust arcs, heating, ``final_orbit`` of the planner's re-integration, the propulsive
+    comparison) with the inverse simulation's figures under ``inverse`` (window, tracking
+    errors, propellant of the pass in the 6-DOF, control extremes, chattering, cost) and the
+    orbit the 6-DOF leaves the window on (``inverse.exit_orbit``).
+    """
+    from .runner import build_model, surface_limits
+    started = time.perf_counter()
+    config: OptimalScenario = scenario.config
+    if plan is None:
+        planner = PlaneChangePlanner(config.planner, scenario.vehicle)
+        plan = planner.solve(config.planner.delta_i_deg)
+    start, end = window_of(plan.profiles, config.inverse.window_dynamic_pressure_Pa)
+    inverse_config = inverse_config_for_plan(config.inverse, plan.profiles, start, end)
+    model = build_model(scenario.vehicle)
+    limits, rates = surface_limits(scenario.vehicle)
+    run = run_inverse(inverse_config, model, limits, rates, progress,
+                      plan_profiles(plan.profiles, start, end))
+    histories = from_inverse_run(run, model, scenario.vehicle)
+    histories['t'] = histories['t'] + start
+    histories['final_time'] = histories['final_time'] + start
+    for key, values in plan.profiles.items():
+        histories[f'plan/{key}'] = np.asarray(values)
+    inner = summarize(histories, scenario.name, wall_time_s=0.0, vehicle=scenario.vehicle,
+                      saturation=run.saturation, step_s=inverse_config.step_s)
+    summary = plan.summary()
+    summary.update({
+        'scenario': scenario.name, 'mode': 'core-only', 'kind': 'optimal',
+        'description': config.description,
+        'max_tracking_error': inner['max_tracking_error'],
+        'steps': inner['steps'], 'sim_time_s': float(histories['final_time']),
+        'wall_time_s': time.perf_counter() - started,
+        'engine_time_s': run.engine_time_s,
+        'engine_steps_per_s': len(run.t) / run.engine_time_s if run.engine_time_s else 0.0,
+        'paper': config.paper.as_summary(),
+        'inverse': pass_summary(inner, start, inverse_config.duration_s,
+                                config.inverse.window_dynamic_pressure_Pa,
+                                histories['final_state'], model.earth),
+    })
+    return histories, summary

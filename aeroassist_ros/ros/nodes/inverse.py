@@ -1,0 +1,422 @@
+# Copyright 2026 aeroassist_ros maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The ``inverse_simulation`` node: for each state, the controls of the next step.
+
+It loads the scenario (parameters ``scenario`` and ``overrides``; an optimal scenario's
+problem is derived from the plan on ``guidance/profile`` by :func:`graph_problem`, as the core's
+``run_optimal_scenario`` derives it) and builds its core objects exactly as
+:func:`aeroassist_ros.core.inverse.run.run_inverse` does: the rigid-body model, the
+:class:`~aeroassist_ros.core.inverse.engine.InverseSimulation` (with the samples of
+``guidance/profile`` for the outputs whose law is ``profile``, i.e. the planner's), the trimmed
+initial state and the roll-law gain. It publishes the trimmed state once on ``initial_state``
+(latched; the dynamics node starts from it, so there is one source of the trim), then answers
+every ``state/vector`` of the lockstep (:class:`~aeroassist_ros.ros.lockstep.LockstepClient`)
+with ``controls`` stamped like the state: ``engine.step(t_k, x_k, u_(k-1), k, impulse_excess)``
+with t_k = k dt from the step index in the state, so the numbers are those of the core-only
+run. Off the critical path (while the dynamics node integrates) it publishes the step's
+``guidance/commands`` and, with ``speculate``, computes the next step ahead on the state the
+dynamics node will send (see :class:`InverseResponder`). The final state of the run (step =
+number of steps) gets no reply.
+
+Topics (see :mod:`.contract`):
+subscribes ``guidance/profile`` (latched), ``state/vector``; publishes ``initial_state``
+(latched), ``controls``, ``guidance/commands``, ``status``.
+ROS parameters: ``scenario``, ``overrides`` and the scenario's values (see
+:func:`~aeroassist_ros.ros.runtime.declare_scenario`), and :class:`InverseNodeConfig`;
+``state_timeout_s`` and ``status_period_s`` may be set while it runs.
+"""
+
+from __future__ import annotations
+
+import array
+from collections.abc import Sequence
+import dataclasses
+import sys
+import time
+from typing import Any
+
+import numpy as np
+
+from .. import convert
+from ..contract import control_names, plan_from_joints, SATURATION_LIMITS, STATE_VECTOR_NAMES
+from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main
+from ..lockstep import LockstepClient, LockstepError
+from ...core.dynamics.common import BufferedFunction
+from ...core.inverse.config import InverseConfig
+from ...core.inverse.engine import InverseSimulation, StepResult
+from ...core.inverse.run import StepIntegrator, trimmed_engine
+from ...core.config.params import param
+from ...core.mission.runner import build_model, surface_limits
+
+__all__ = ['InverseNodeConfig', 'InverseResponder', 'GraphProblem', 'graph_problem',
+           'plan_of_profile', 'state_message', 'main']
+
+NAME = 'inverse_simulation'
+
+
+@dataclasses.dataclass(frozen=True)
+class InverseNodeConfig(LockstepNodeConfig):
+    """Parameters of the ``inverse_simulation`` node (besides the scenario's)."""
+
+    KIND = 'inverse_simulation parameters'
+
+    profile_timeout_s: float = param(
+        600.0, unit='s', minimum=0.1, maximum=86400.0,
+        description='Longest wait for guidance/profile when an output follows a profile law '
+                    '(the planner may be solving)')
+    state_timeout_s: float = param(
+        60.0, unit='s', minimum=0.0, maximum=86400.0,
+        description='Longest wait for the next state once the run started (the dynamics node '
+                    'stopped or is stuck); 0: no limit. Raise it for slow real-time factors')
+    speculate: bool = param(
+        True, unit='',
+        description="After answering a state, predict the next one with the dynamics node's "
+                    'integrator and compute its controls while the dynamics node integrates; a '
+                    'prediction that differs in any bit from the state received is discarded '
+                    'and the controls computed from the state received, so the replies are the '
+                    'same either way (only sooner)')
+
+
+#: Parameters that may be set while the node runs.
+DYNAMIC = ('state_timeout_s', 'status_period_s')
+
+
+def state_message(x: np.ndarray, impulse_excess_Ns: float, step: int, t_ns: int) -> Any:
+    """``sensor_msgs/JointState`` of a state (``state/vector``, ``initial_state``) at t_ns."""
+    from sensor_msgs.msg import JointState
+    msg = JointState(name=list(STATE_VECTOR_NAMES),
+                     position=array.array('d', [*x, impulse_excess_Ns, float(step)]))
+    msg.header.stamp = convert.time_from_nanoseconds(t_ns)
+    return msg
+
+
+class InverseResponder:
+    """
+    The inverse simulation behind the lockstep: state message -> controls message.
+
+    Parameters
+    ----------
+    engine
+        The inverse simulation (trimmed: :meth:`InverseSimulation.initial_state` done).
+    u0
+        The trimmed initial control (the u_prev of step 0).
+    model
+        The rigid-body model (for the outputs of the roll-rate law's desired value).
+    integrator
+        The dynamics node's step integrator (:meth:`StepIntegrator.for_problem` of the same
+        problem), to predict the next state (:meth:`speculate`); None: no prediction.
+
+    Speculation: :meth:`speculate`, called once a step is answered (while the dynamics node
+    integrates it), integrates the state just answered under its controls, exactly as the
+    dynamics node will, and runs the engine's next step on the predicted state. When the next
+    state arrives, the prediction is used only if all 16 values (state, impulse excess, step)
+    are equal to the bit; otherwise the engine is restored to its state before the prediction
+    (:meth:`InverseSimulation.restore`) and the step computed from the state received. The
+    engine's step is a function of the state and of what the previous step left, so the
+    replies are the same with or without speculation (a test feeds both perturbed and exact
+    states and compares). After ``MISSES_TO_GIVE_UP`` misses in a row (a dynamics node whose
+    states this integrator does not reproduce) it stops predicting: a miss costs a step of
+    work for nothing.
+
+    """
+
+    #: Misses in a row after which :meth:`speculate` gives up.
+    MISSES_TO_GIVE_UP = 10
+
+    def __init__(self, engine: InverseSimulation, u0: np.ndarray, model: Any,
+                 integrator: StepIntegrator | None = None) -> None:
+        self.engine = engine
+        self.integrator = integrator
+        self.speculation_hits = 0
+        self.speculation_misses = 0
+        #: Set when speculation was given up (the reason, for the log and the status).
+        self.speculation_given_up = ''
+        self._misses_in_row = 0
+        self._speculation: _Speculation | None = None
+        self._excess = 0.0
+        config = engine.config
+        self.dt = config.step_s
+        self.n_steps = int(round(config.duration_s / self.dt))
+        self.pulsed = config.controls.thrust_mode == 'pulses'
+        self.control_names = list(control_names(config.controls.thrust_mode))
+        self.u = np.array(u0, dtype=float)
+        self.next_step = 0
+        self.done = False
+        self.engine_time_s = 0.0
+        self.last: StepResult | None = None
+        self.saturation = dict.fromkeys(SATURATION_LIMITS, 0)
+        self._times = np.zeros(1)
+        law = config.outputs.roll_rate_law
+        self._roll_law = law.chi1_1_s if law.enabled else None
+        self._outputs = BufferedFunction(model.outputs_function())
+        self._roll = model.output_names.index('roll')
+        self._sideslip = model.output_names.index('sideslip')
+        self.command_names = (
+            ['command/angle_of_attack', 'command/sideslip', 'command/bank_angle',
+             'command/thrust', 'command/roll_rate', 'command/pitch_rate', 'command/yaw_rate']
+            + [f'desired/{n}' for n in engine.law_names]
+            + (['desired/roll_rate_law'] if self._roll_law is not None else [])
+            + ['cost', 'newton_iterations', 'residual']
+            + [f'saturated/{n}' for n in SATURATION_LIMITS])
+        self._states = convert.joint_state_codec(STATE_VECTOR_NAMES)
+        self._controls = convert.joint_state_codec(self.control_names)
+        self._commands = convert.joint_state_codec(self.command_names)
+        self.t_ns = 0
+
+    def compute(self, request: bytes, stamp_ns: int) -> bytes | None:
+        """
+        Answer a serialized ``state/vector`` with the serialized controls (None: final state).
+
+        The reply is stamped ``stamp_ns``, the request's stamp.
+        """
+        try:
+            _, values = self._states.values(request, 'state/vector')
+        except ValueError as error:
+            step = int(round(stamp_ns / (self.dt * 1e9)))
+            raise ValueError(f'step {step} (t = {stamp_ns / 1e9:.3f} s): {error}') from None
+        k = int(values[15])
+        if k >= self.n_steps:
+            self.done = True
+            self.last = None
+            return None
+        if k != self.next_step:
+            raise LockstepError(f'state/vector: step {k} received while step {self.next_step} '
+                                'was expected')
+        t = k * self.dt
+        self._state = values[:14]
+        self._excess = float(values[14])
+        guess, self._speculation = self._speculation, None
+        if guess is not None and guess.step == k and np.array_equal(guess.values, values):
+            result = guess.result
+            self.speculation_hits += 1
+            self._misses_in_row = 0
+        else:
+            if guess is not None:
+                self.engine.restore(guess.before)
+                self.speculation_misses += 1
+                self._misses_in_row += 1
+                if self._misses_in_row >= self.MISSES_TO_GIVE_UP:
+                    self.integrator = None
+                    self.speculation_given_up = (
+                        f'{self._misses_in_row} predicted states in a row differed from the '
+                        f'states received (last at step {k}): no more prediction')
+            tick = time.perf_counter()
+            result = self.engine.step(t, self._state, self.u, k, self._excess)
+            self.engine_time_s += time.perf_counter() - tick
+        self.u = result.u
+        self.last = result
+        self.next_step = k + 1
+        self._t = t
+        self.t_ns = stamp_ns
+        for name in result.saturated:
+            if name in self.saturation:
+                self.saturation[name] += 1
+        reply = np.array([*result.u, result.thrust_command], dtype=float)
+        if not np.all(np.isfinite(reply)):
+            bad = int(np.flatnonzero(~np.isfinite(reply))[0])
+            raise FloatingPointError(
+                f'step {k} (t = {t:.3f} s): controls: the inverse simulation computed '
+                f'position[{bad}] ({self.control_names[bad]}) = {reply[bad]!r}; not published')
+        return self._controls.encode(stamp_ns, reply)
+
+    def speculate(self) -> None:
+        """Predict the next state and compute its step ahead (see the class notes)."""
+        k = self.next_step
+        result = self.last
+        if self.integrator is None or result is None or k >= self.n_steps:
+            return
+        tick = time.perf_counter()
+        before = self.engine.snapshot()
+        try:
+            self.integrator.impulse_excess_Ns = self._excess
+            x_next = self.integrator.step(self._state, result.u, (k - 1) * self.dt,
+                                          result.thrust_command if self.pulsed else 0.0)
+            excess = self.integrator.impulse_excess_Ns
+            values = np.concatenate([x_next, [excess, float(k)]])
+            guess = self.engine.step(k * self.dt, x_next, self.u, k, excess)
+        except (ArithmeticError, ValueError, RuntimeError, np.linalg.LinAlgError):
+            # The dynamics node will meet the same trouble, or send another state: either
+            # way the step is computed when the state comes.
+            self.engine.restore(before)
+            return
+        finally:
+            self.engine_time_s += time.perf_counter() - tick
+        self._speculation = _Speculation(k, values, guess, before)
+
+    def commands(self) -> bytes:
+        """Serialize the ``guidance/commands`` of the step just answered, stamped like it."""
+        result = self.last
+        assert result is not None
+        self._times[0] = self._t
+        laws = self.engine.desired(self._times)
+        desired = [float(laws[name][0]) for name in self.engine.law_names]
+        if self._roll_law is not None:
+            y = self._outputs(self._state)
+            desired.append(-self.engine.chi0_1_s * y[self._roll]
+                           - self._roll_law * y[self._sideslip])
+        saturated = [1.0 if name in result.saturated else 0.0 for name in SATURATION_LIMITS]
+        values = [*result.pseudo_controls, *result.rate_command, *desired, result.cost,
+                  float(result.iterations), result.residual, *saturated]
+        return self._commands.encode(self.t_ns, values)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Speculation:
+    """A step computed ahead on a predicted state."""
+
+    step: int
+    #: The predicted ``state/vector`` values (14 states, impulse excess, step).
+    values: np.ndarray
+    result: StepResult
+    #: The engine's state before the step (to take it back).
+    before: dict[str, Any]
+
+
+@dataclasses.dataclass(frozen=True)
+class GraphProblem:
+    """The inverse problem a graph node runs, and where its sim time 0 is."""
+
+    #: The declared problem (for an optimal scenario: the plan's window, as the core builds it).
+    config: InverseConfig
+    #: Samples of the outputs whose law is ``profile`` (None when there are none).
+    profiles: dict[str, tuple[np.ndarray, np.ndarray]] | None
+    #: Time of sim time 0 on the scenario's own axis [s] (optimal: the window start).
+    time_offset_s: float = 0.0
+
+
+def plan_of_profile(msg: Any) -> dict[str, np.ndarray]:
+    """Rebuild the planner's profile arrays (plan keys) from an optimal ``guidance/profile``."""
+    series = convert.profile_from_joint_trajectory(msg)
+    return plan_from_joints({joint: s.values for joint, s in series.items()})
+
+
+def graph_problem(gn: GraphNode, scenario: Any, timeout_s: float) -> GraphProblem | None:
+    """
+    Build the problem of a scenario for the inverse and dynamics nodes (None on a stop).
+
+    Inverse scenarios: their declared problem (waiting for ``guidance/profile`` only when an
+    output follows a ``profile`` law). Optimal scenarios: the planner's profiles from
+    ``guidance/profile``, then the window, the problem and the profile samples through the
+    same core functions, in the same order, as
+    :func:`aeroassist_ros.core.mission.optimal.run_optimal_scenario`.
+    """
+    if scenario.kind == 'inverse':
+        config = scenario.config.inverse
+        laws = [n for n in config.outputs.active() if n != 'roll_rate_law'
+                and getattr(config.outputs, n).law == 'profile']
+        if not laws:
+            return GraphProblem(config, None)
+        msg = gn.wait_latched('guidance/profile', timeout_s, f'the profiles of {laws}')
+        if msg is None:
+            return None
+        series = convert.profile_from_joint_trajectory(msg)
+        missing = [n for n in laws if n not in series]
+        if missing:
+            raise ValueError(f'guidance/profile lacks {missing} (has {list(series)})')
+        return GraphProblem(config, {n: (s.t_s, s.values) for n, s in series.items()})
+    from ...core.mission.optimal import inverse_config_for_plan, plan_profiles, window_of
+    msg = gn.wait_latched('guidance/profile', timeout_s, 'the plan of trajectory_planner')
+    if msg is None:
+        return None
+    plan = plan_of_profile(msg)
+    settings = scenario.config.inverse
+    start, end = window_of(plan, settings.window_dynamic_pressure_Pa)
+    config = inverse_config_for_plan(settings, plan, start, end)
+    return GraphProblem(config, plan_profiles(plan, start, end), start)
+
+
+def _run(gn: GraphNode) -> int:
+    from sensor_msgs.msg import JointState
+    scenario = gn.load_scenario()
+    cfg = gn.config
+    if scenario.kind != 'inverse':
+        gn.log.info(f'{scenario.name}: waiting for the plan on guidance/profile')
+    problem = graph_problem(gn, scenario, cfg.profile_timeout_s)
+    if problem is None:
+        gn.final = ('OK', f'stopped by {gn.stop.signal_name} before the profile came')
+        return EXIT_OK
+    config, profiles = problem.config, problem.profiles
+    started = time.perf_counter()
+    model = build_model(scenario.vehicle)
+    limits, rates = surface_limits(scenario.vehicle)
+    engine, x0, u0 = trimmed_engine(config, model, limits, rates, profiles)
+    build_time = time.perf_counter() - started
+    integrator = StepIntegrator.for_problem(config, model) if cfg.speculate else None
+    responder = InverseResponder(engine, u0, model, integrator)
+    gn.publisher('initial_state')
+    gn.publish('initial_state', state_message(x0, 0.0, 0, 0))
+    gn.log.info(f'{scenario.name}: engine built and trimmed in {build_time:.2f} s; '
+                f'{responder.n_steps} steps of {responder.dt} s')
+    gn.publisher('guidance/commands')
+
+    warned: list[bool] = []
+
+    def after_reply(request: Any, reply: Any) -> None:
+        gn.count('controls')
+        gn.sim_time_s = responder._t
+        gn.publish('guidance/commands', responder.commands())
+        if time.monotonic() - gn._last_status >= gn.config.status_period_s:
+            level, message, values = _progress(responder)
+            gn.report(level, message, **values)
+        if responder.speculation_given_up and not warned:
+            warned.append(True)
+            gn.log.warning(f'speculation: {responder.speculation_given_up}')
+        responder.speculate()
+
+    client = LockstepClient(gn.node, 'state/vector', JointState, 'controls', JointState,
+                            responder.compute, cfg.lockstep, stop=gn.stop,
+                            after_reply=after_reply, raw=True)
+    gn.published.setdefault('controls', 0)
+    recorders = cfg.recorder_subscribers
+    client.start(min_subscribers=1 + recorders)
+    gn.wait_for_readers({'guidance/commands': recorders})
+    gn.report('OK', f'ready: {responder.n_steps} steps', scenario=scenario.name,
+              steps=responder.n_steps, build_time_s=build_time,
+              time_offset_s=problem.time_offset_s)
+    try:
+        client.spin(until=lambda: responder.done, idle_timeout_s=cfg.state_timeout_s)
+    finally:
+        client.destroy()
+    level, message, values = _progress(responder)
+    gn.values.update(values)
+    if responder.done:
+        message = f'finished: {message}'
+        gn.report(level, message)
+    else:
+        message = f'stopped by {gn.stop.signal_name} after {message}'
+    while not gn.stop.requested:
+        gn.idle(0.1)
+        gn.maybe_report(level, message)
+    gn.final = (level, message)
+    return EXIT_OK
+
+
+def _progress(responder: InverseResponder) -> tuple[str, str, dict[str, Any]]:
+    """Level, message and values of the inverse simulation's status."""
+    steps, engine_s = responder.next_step, responder.engine_time_s
+    saturated = {k: v for k, v in responder.saturation.items() if v}
+    level = 'WARN' if saturated else 'OK'
+    text = f'{steps} of {responder.n_steps} steps answered'
+    if saturated:
+        text += ', saturated ' + ', '.join(f'{k} {v}x' for k, v in saturated.items())
+    values: dict[str, Any] = {'step': steps, 'steps': responder.n_steps,
+                              'engine_time_s': engine_s,
+                              'engine_steps_per_s': steps / engine_s if engine_s else 0.0,
+                              'speculation_hits': responder.speculation_hits,
+                              'speculation_misses': responder.speculation_misses}
+    if responder.speculation_given_up:
+        values['speculation_given_up'] = responder.speculation_given_up
+    values.update({f'saturated/{k}': v for k, v in responder.saturation.items()})
+    return level, text, values
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``inverse_simulation`` executable; returns the exit code."""
+    return node_main(NAME, _run, InverseNodeConfig, argv,
+                     'Inverse simulation: answer each state of the lockstep with the controls '
+                     'of the next step.', dynamic=DYNAMIC)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,162 @@
+# Copyright 2026 aeroassist_ros maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The ``trajectory_planner`` node: publishes the desired laws of the scenario once, latched.
+
+For an ``optimal`` scenario it solves the plane change through the core
+(:class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangePlanner`, as
+``run_optimal_scenario`` does), checks its inverse-simulation window, and publishes the planned
+profiles (alpha, sigma, thrust, V and the c.g. state, :data:`.contract.PLAN_JOINTS`, on the
+plan's time axis) and the planned c.g. path; the inverse simulation and the dynamics derive
+their problem from the profile message. For the declared inverse problems (cases 1 to 3) it
+publishes the prescribed output laws, sampled every ``profile_sample_period_s`` with their
+exact rates. Both are transient local, so a subscriber that starts later (the inverse
+simulation, a recorder, RViz) still gets them. Then it stays up, reporting its status, until it
+is stopped.
+
+Topics (see :mod:`.contract`):
+publishes ``guidance/profile`` (trajectory_msgs/JointTrajectory: ``joint_names`` are
+output names, ``positions`` values in SI, ``velocities`` rates, ``time_from_start`` the
+time from the start of the run), ``guidance/path`` (nav_msgs/Path in ``earth``, optimal
+scenarios) and ``status``.
+ROS parameters: ``scenario``, ``overrides`` and the scenario's values (see
+:func:`~aeroassist_ros.ros.runtime.declare_scenario`), and :class:`PlannerNodeConfig`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+import dataclasses
+import json
+import sys
+import time
+from typing import Any
+
+import numpy as np
+
+from .. import convert
+from ..contract import plan_to_joints
+from ..node import EXIT_OK, GraphNode, GraphNodeConfig, main as node_main
+from ...core.earth.frames import DEFAULT_EARTH
+from ...core.inverse.config import InverseConfig
+from ...core.inverse.laws import evaluate
+from ...core.config.params import param
+
+__all__ = ['PlannerNodeConfig', 'prescribed_profile', 'plan_profile', 'planned_path', 'main']
+
+NAME = 'trajectory_planner'
+
+
+@dataclasses.dataclass(frozen=True)
+class PlannerNodeConfig(GraphNodeConfig):
+    """Parameters of the ``trajectory_planner`` node (besides the scenario's)."""
+
+    KIND = 'trajectory_planner parameters'
+
+    startup_timeout_s: float = param(
+        60.0, unit='s', minimum=0.1, maximum=3600.0,
+        description='Longest wait for the recorder readers of its status topic')
+    profile_sample_period_s: float = param(
+        1.0, unit='s', minimum=1e-3, maximum=1e3,
+        description='Sampling period of the prescribed laws published for cases 1 to 3')
+
+
+def prescribed_profile(config: InverseConfig, period_s: float
+                       ) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """
+    Sample the time laws of a declared inverse problem: output -> (t [s], values, rates).
+
+    Every imposed output with a time law (not the roll-rate law, which depends on the state,
+    nor ``profile`` laws, which come from a planner) is sampled on one grid from 0 to the
+    duration, about every ``period_s`` (at least 4 samples), values and first derivatives in SI
+    (radians for angles), from :func:`aeroassist_ros.core.inverse.laws.evaluate`.
+    """
+    count = max(3, int(round(config.duration_s / period_s)))
+    t_s = np.linspace(0.0, config.duration_s, count + 1)
+    out = {}
+    for name in config.outputs.active():
+        if name == 'roll_rate_law':
+            continue
+        law = getattr(config.outputs, name).time_law()
+        if law is None:
+            continue
+        derivatives = evaluate(law, t_s)
+        out[name] = (t_s, derivatives[0].copy(), derivatives[1].copy())
+    return out
+
+
+def planned_path(result: Any, radius_m: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """
+    ``(t [s], r_BE_E [m] (n, 3))`` of a plan result, or None when it has no path.
+
+    Uses the result's ``profiles`` arrays ``time_s``, ``latitude_rad``, ``longitude_rad`` and
+    ``altitude_m`` (over the sphere of radius ``radius_m``).
+    """
+    profiles = getattr(result, 'profiles', None)
+    keys = ('time_s', 'latitude_rad', 'longitude_rad', 'altitude_m')
+    if not isinstance(profiles, dict) or not all(k in profiles for k in keys):
+        return None
+    t, lat, lon, alt = (np.asarray(profiles[k], dtype=float) for k in keys)
+    radius = radius_m + alt
+    r = np.column_stack([radius * np.cos(lat) * np.cos(lon), radius * np.cos(lat) * np.sin(lon),
+                         radius * np.sin(lat)])
+    keep = np.concatenate([[True], np.diff(t) > 0.0])  # drop repeated phase-boundary samples
+    return t[keep], r[keep]
+
+
+def plan_profile(profiles: dict[str, np.ndarray]
+                 ) -> dict[str, tuple[np.ndarray, np.ndarray, None]]:
+    """Select the planner profiles published on ``guidance/profile`` (``PLAN_JOINTS``)."""
+    t = np.asarray(profiles['time_s'], dtype=float)
+    return {joint: (t, values, None) for joint, values in plan_to_joints(profiles).items()}
+
+
+def _run(gn: GraphNode) -> int:
+    scenario = gn.load_scenario()
+    started = time.perf_counter()
+    path = None
+    values: dict[str, Any] = {}
+    if scenario.kind == 'inverse':
+        profile: dict[str, Any] = prescribed_profile(scenario.config.inverse,
+                                                     gn.config.profile_sample_period_s)
+        what = 'prescribed laws'
+    else:
+        from ...core.planner.problems.plane_change import PlaneChangePlanner
+        from ...core.mission.optimal import window_of
+        config = scenario.config
+        gn.log.info(f'{scenario.name}: solving the plane change of '
+                    f'{config.planner.delta_i_deg:g} deg')
+        plan = PlaneChangePlanner(config.planner, scenario.vehicle).solve(
+            config.planner.delta_i_deg)
+        start, end = window_of(plan.profiles, config.inverse.window_dynamic_pressure_Pa)
+        profile = plan_profile(plan.profiles)
+        path = planned_path(plan, DEFAULT_EARTH.radius_m)
+        values = {'window_start_s': start, 'window_end_s': end,
+                  'plan_summary': json.dumps(plan.summary(), allow_nan=False, default=float)}
+        what = 'planned profiles'
+    plan_time = time.perf_counter() - started
+    gn.publisher('guidance/profile')
+    gn.publish('guidance/profile', convert.joint_trajectory_from_profile(profile, stamp_s=0.0))
+    if path is not None:
+        gn.publisher('guidance/path')
+        gn.publish('guidance/path', convert.path_from_positions(*path, stamp_s=0.0))
+    samples = len(next(iter(profile.values()))[0])
+    message = f'{what} of {scenario.name} published: {", ".join(profile)} ({samples} samples)'
+    gn.log.info(message)
+    gn.report('OK', message, scenario=scenario.name, kind=scenario.kind,
+              outputs=','.join(profile), samples=samples, plan_time_s=plan_time, **values)
+    while not gn.stop.requested:
+        gn.idle(0.1)
+        gn.maybe_report('OK', message)
+    gn.final = ('OK', f'stopped by {gn.stop.signal_name} ({message})')
+    return EXIT_OK
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``trajectory_planner`` executable; returns the exit code."""
+    return node_main(NAME, _run, PlannerNodeConfig, argv,
+                     'Publish the desired laws of a scenario (planned or prescribed), latched.')
+
+
+if __name__ == '__main__':
+    sys.exit(main())
