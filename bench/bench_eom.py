@@ -16,10 +16,10 @@ import statistics
 import time
 from typing import Callable
 
-from aeroassist_ros.core.models.atmosphere import US76Atmosphere
 from aeroassist_ros.core.dynamics import (BufferedFunction, point_mass_state, PointMassModel,
                                           RigidBodyModel)
 from aeroassist_ros.core.dynamics.propagation import discrete_step_function, propagate
+from aeroassist_ros.core.models.atmosphere import US76Atmosphere
 from aeroassist_ros.core.models.vehicle import load_vehicle
 import numpy as np
 

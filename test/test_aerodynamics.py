@@ -21,8 +21,8 @@ from aeroassist_ros.core.models.aero.panels import (build_reference_geometry, Fl
 from aeroassist_ros.core.models.aero.table import load_table
 from aeroassist_ros.core.models.interfaces import (AeroCoefficients, AerodynamicModel,
                                                    ControlDeflections)
-from aeroassist_ros.core.numerics.ops import CA, NP
 from aeroassist_ros.core.models.vehicle import load_vehicle
+from aeroassist_ros.core.numerics.ops import CA, NP
 import casadi as ca
 import numpy as np
 import pytest

@@ -17,12 +17,13 @@ References (published values only):
 
 import math
 
-from aeroassist_ros.core.models import atmosphere
+from aeroassist_ros.core.config.params import ConfigError
 from aeroassist_ros.core.models.atmosphere import (atmosphere_function, AtmosphereConfig,
+                                                   BETTS_SHUTTLE_DENSITY_KG_M3,
                                                    build_atmosphere, ExponentialAtmosphere,
                                                    us76_table, US76Atmosphere, US76Config)
+from aeroassist_ros.core.models.atmosphere import us76 as us76_module
 from aeroassist_ros.core.models.interfaces import AtmosphereModel, AtmosphereProperties
-from aeroassist_ros.core.config.params import ConfigError
 import casadi as ca
 import numpy as np
 import pytest
@@ -272,7 +273,7 @@ def test_ideal_gas_relations(us76: US76Atmosphere) -> None:
 
 def test_installed_ussa1976_has_the_oxygen_defect_we_correct() -> None:
     """If this fails, ussa1976 changed its atomic-oxygen term: revisit the module notes."""
-    assert atmosphere._ussa1976_has_oxygen_defect()
+    assert us76_module._ussa1976_has_oxygen_defect()
 
 
 # -- interpolation: smoothness, numeric = symbolic, derivatives -------------------------------
@@ -422,8 +423,8 @@ def test_above_1000_km_density_decays_with_the_local_scale_height(
             at_top.pressure_Pa / at_top.density_kg_m3, rel=1e-12)
         assert props.mean_free_path_m * props.density_kg_m3 == pytest.approx(
             at_top.mean_free_path_m * at_top.density_kg_m3, rel=1e-12)
-    far = us76.properties(2.0 * atmosphere.EXTRAPOLATION_CEILING_M)
-    assert far == us76.properties(atmosphere.EXTRAPOLATION_CEILING_M)
+    far = us76.properties(2.0 * us76_module.EXTRAPOLATION_CEILING_M)
+    assert far == us76.properties(us76_module.EXTRAPOLATION_CEILING_M)
     assert 0.0 <= far.density_kg_m3 < 1e-190 and math.isfinite(far.mean_free_path_m)
 
 
@@ -494,7 +495,7 @@ def test_build_atmosphere_from_configuration() -> None:
     model = build_atmosphere(config)
     assert isinstance(model, ExponentialAtmosphere)
     assert model.config.scale_height_m == 7000.0
-    assert model.config.rho0_kg_m3 == atmosphere.BETTS_SHUTTLE_DENSITY_KG_M3
+    assert model.config.rho0_kg_m3 == BETTS_SHUTTLE_DENSITY_KG_M3
     for candidate in (model, build_atmosphere()):
         assert isinstance(candidate, AtmosphereModel)
     names = {p.name for p in AtmosphereConfig.declarations()}

@@ -20,9 +20,9 @@ at 80 km), whatever the default vehicle file says.
 
 import math
 
-from aeroassist_ros.core.models.atmosphere import US76Atmosphere
 from aeroassist_ros.core.dynamics.point_mass import point_mass_state, PointMassModel
 from aeroassist_ros.core.dynamics.rigid_body import rigid_body_state_from_flight, RigidBodyModel
+from aeroassist_ros.core.models.atmosphere import US76Atmosphere
 from aeroassist_ros.core.models.interfaces import AtmosphereProperties
 from aeroassist_ros.core.models.vehicle import load_vehicle
 import casadi as ca

@@ -9,18 +9,18 @@ a Newtonian flat plate with linear control moments), written against ``xp`` like
 
 import math
 
-from aeroassist_ros.core.earth import frames as fr
 from aeroassist_ros.core.dynamics import (lift_drag_coefficients, paper_state_from_rigid_body,
                                           point_mass_rhs, point_mass_state,
                                           point_mass_state_from_rigid_body, PointMassModel,
                                           rigid_body_rhs, rigid_body_state_from_flight,
                                           rigid_body_state_from_paper, RigidBodyModel,
                                           RigidBodySettings)
+from aeroassist_ros.core.earth import frames as fr
 from aeroassist_ros.core.models.interfaces import (AeroCoefficients, AerodynamicModel,
                                                    AtmosphereModel, AtmosphereProperties,
                                                    ControlDeflections)
-from aeroassist_ros.core.numerics.ops import ops_for
 from aeroassist_ros.core.models.vehicle import MassProperties, Propulsion
+from aeroassist_ros.core.numerics.ops import ops_for
 import casadi as ca
 import numpy as np
 import pytest

@@ -4,8 +4,8 @@
 
 import math
 
-from aeroassist_ros.core.earth import frames as fr
 from aeroassist_ros.core.config.params import ConfigError
+from aeroassist_ros.core.earth import frames as fr
 import casadi as ca
 import numpy as np
 import pytest

@@ -24,8 +24,8 @@ import types
 
 from aeroassist_ros.analysis.histories import read_graph_bag
 from aeroassist_ros.bags.reader import BagReader
-from aeroassist_ros.core.mission.histories import read_histories
 from aeroassist_ros.core.config.params import ConfigError, load_yaml
+from aeroassist_ros.core.mission.histories import read_histories
 from aeroassist_ros.core.mission.runner import run_scenario
 from aeroassist_ros.core.mission.scenarios import list_scenarios, load_scenario
 from aeroassist_ros.ros import contract

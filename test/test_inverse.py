@@ -9,14 +9,14 @@ Delta i 0.01 deg) are checked on the independent 6-DOF integration of each full 
 
 import math
 
-from aeroassist_ros.core.inverse import InverseConfig, InverseError
-from aeroassist_ros.core.inverse.engine import InverseSimulation
-from aeroassist_ros.core.inverse.run import (chattering_index, roll_law_gain, run_inverse,
-                                             trimmed_engine)
 from aeroassist_ros.core.config.params import ConfigError
 from aeroassist_ros.core.dynamics.propagation import (PiecewiseConstantControls, propagate,
                                                       PropagatorConfig)
+from aeroassist_ros.core.inverse import InverseConfig, InverseError
+from aeroassist_ros.core.inverse.engine import InverseSimulation
 from aeroassist_ros.core.inverse.pulses import PulseTrain
+from aeroassist_ros.core.inverse.run import (chattering_index, roll_law_gain, run_inverse,
+                                             trimmed_engine)
 from aeroassist_ros.core.mission.runner import build_model, run_inverse_scenario, surface_limits
 from aeroassist_ros.core.mission.scenarios import load_scenario
 import numpy as np

@@ -4,8 +4,8 @@
 
 import math
 
-from aeroassist_ros.core.inverse.laws import evaluate, TimeLaw
 from aeroassist_ros.core.config.params import ConfigError
+from aeroassist_ros.core.inverse.laws import evaluate, TimeLaw
 import numpy as np
 import pytest
 

@@ -11,8 +11,8 @@ import json
 import signal
 
 from aeroassist_ros.bags.reader import BagReader
-from aeroassist_ros.ros.graph import supervisor as sup
 from aeroassist_ros.ros.convert import nanoseconds_from_time
+from aeroassist_ros.ros.graph import supervisor as sup
 from aeroassist_ros.ros.nodes.demo import plant_solution
 import numpy as np
 import pytest

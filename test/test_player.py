@@ -137,8 +137,8 @@ def test_player_order_content_and_schedule_on_a_virtual_clock(monkeypatch, tmp_p
     """
     from rclpy.serialization import serialize_message
     from std_msgs.msg import String
-    from aeroassist_ros.ros.nodes import player as player_module
     from aeroassist_ros.ros import runtime
+    from aeroassist_ros.ros.nodes import player as player_module
     t0 = 1_700_000_000 * 10**9
     stamps = sorted(int(t) for t in t0 + rng.uniform(0.0, 2e9, 60))
     topics = [('/a', '/b')[int(k)] for k in rng.integers(0, 2, len(stamps))]

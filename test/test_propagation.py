@@ -4,15 +4,15 @@
 
 import math
 
-from aeroassist_ros.core.earth import frames as fr
+from aeroassist_ros.core.config.params import ConfigError
 from aeroassist_ros.core.dynamics import (point_mass_state, point_mass_state_from_rigid_body,
                                           PointMassModel, RigidBodyModel)
 from aeroassist_ros.core.dynamics.common import flight_condition
-from aeroassist_ros.core.config.params import ConfigError
 from aeroassist_ros.core.dynamics.propagation import (altitude_crossing, apoapsis, custom_event,
                                                       discrete_step_function, Event, mass_below,
                                                       periapsis, PiecewiseConstantControls,
                                                       propagate, PropagatorConfig)
+from aeroassist_ros.core.earth import frames as fr
 from aeroassist_ros.core.models.vehicle import MassProperties, Propulsion
 import casadi as ca
 import numpy as np

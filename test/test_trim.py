@@ -10,11 +10,11 @@ inverse simulation), and the trimmed coefficients must differ from the clean bod
 the elevator's increment.
 """
 
-from aeroassist_ros.core.models.aero.trim import TrimmedAerodynamics
 from aeroassist_ros.core.earth.constants import DEG
+from aeroassist_ros.core.models.aero.trim import TrimmedAerodynamics
 from aeroassist_ros.core.models.interfaces import ControlDeflections
-from aeroassist_ros.core.planner.problems.plane_change import PlaneChangeConfig, PlaneChangePlanner
 from aeroassist_ros.core.models.vehicle import load_vehicle
+from aeroassist_ros.core.planner.problems.plane_change import PlaneChangeConfig, PlaneChangePlanner
 import casadi as ca
 import numpy as np
 import pytest

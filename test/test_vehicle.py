@@ -5,8 +5,8 @@
 import math
 from pathlib import Path
 
-from aeroassist_ros.core.models.interfaces import AerodynamicModel
 from aeroassist_ros.core.config.params import ConfigError, load_yaml
+from aeroassist_ros.core.models.interfaces import AerodynamicModel
 from aeroassist_ros.core.models.vehicle import (load_vehicle, load_vehicle_config, vehicle_path,
                                                 VehicleConfig)
 import pytest

@@ -87,11 +87,11 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
     ``propulsive_fraction``, then ``aeroassisted_fraction_<vehicle>`` and
     ``lands_in_target_<vehicle>`` for every vehicle (empty fractions where no plan was found).
     """
-    from ..progress import Progress
     from ..analysis.figures import crossover, figure_sweep, save_figure
     from ..core.config.params import ConfigError
-    from ..core.planner.problems.plane_change import PlaneChangePlanner
     from ..core.config.resources import writable_directory
+    from ..core.planner.problems.plane_change import PlaneChangePlanner
+    from ..progress import Progress
     try:
         values = [float(v) for v in str(args.sweep).split(',') if v.strip()]
     except ValueError:
@@ -155,13 +155,13 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
 
 def run(args: argparse.Namespace) -> int:
     """Plan, check, write ``summary.json`` and ``profiles.npz``, print a summary."""
-    from ..progress import Progress
     from ..core.config.params import ConfigError
     from ..core.config.resources import writable_directory
+    from ..core.models.vehicle import load_vehicle
     from ..core.planner.problems.plane_change import (load_plane_change_config, PlaneChangePlanner,
                                                       PlaneChangeUnreachable)
     from ..core.planner.solve import PlannerError
-    from ..core.models.vehicle import load_vehicle
+    from ..progress import Progress
     try:
         config = load_plane_change_config(str(args.config) if args.config else None,
                                           list(args.overrides))

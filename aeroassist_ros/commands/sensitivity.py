@@ -84,9 +84,9 @@ def run(args: argparse.Namespace) -> int:
     """Run the study, write the table and the tornado chart, print the table."""
     from ..analysis.figures import figure_tornado, save_figure
     from ..core.config.params import ConfigError
+    from ..core.mission.sensitivity import SENSITIVITY_CASES, sensitivity_study
     from ..core.planner.problems.plane_change import (load_plane_change_config,
                                                       PlaneChangeUnreachable)
-    from ..core.mission.sensitivity import SENSITIVITY_CASES, sensitivity_study
     try:
         config = load_plane_change_config(None, list(args.overrides))
     except ConfigError as error:

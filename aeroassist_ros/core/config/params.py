@@ -31,7 +31,8 @@ from typing import Any, ClassVar, TypeVar
 
 import yaml
 
-__all__ = ['Config', 'ConfigError', 'Param', 'load_yaml', 'param', 'parse_yaml']
+__all__ = ['Config', 'ConfigError', 'Param', 'load_yaml', 'param', 'parse_assignments',
+           'parse_yaml']
 
 C = TypeVar('C', bound='Config')
 
@@ -271,7 +272,7 @@ class Config:
 
         String values are parsed as YAML scalars (``1e3``, ``true``, ``[0, 1, 2]``).
         """
-        items = _parse_assignments(overrides, source) if isinstance(overrides, list) else dict(
+        items = parse_assignments(overrides, source) if isinstance(overrides, list) else dict(
             overrides)
         nested = self.to_mapping()
         for key, value in items.items():
@@ -307,7 +308,13 @@ def _flatten(mapping: Mapping[str, Any], prefix: str = '') -> Iterator[tuple[str
             yield prefix + key, value
 
 
-def _parse_assignments(items: list[str], source: str) -> dict[str, Any]:
+def parse_assignments(items: list[str], source: str) -> dict[str, Any]:
+    """
+    Parse ``KEY=VALUE`` strings (``--set`` arguments) into a mapping of dotted keys to values.
+
+    Values are read as YAML 1.2 scalars or flow collections (``1e4`` is a float, ``[1, 2]`` a
+    list, an empty value the empty string); ``source`` names the origin in error messages.
+    """
     out: dict[str, Any] = {}
     for item in items:
         key, sep, text = item.partition('=')

@@ -52,8 +52,8 @@ from .common import aerodynamic_coefficients, EquationSet, flight_condition, lif
 from ..earth.frames import (dcm_NE, DEFAULT_EARTH, Earth, earth_rate_E, inclination, matmul,
                             spherical_to_ecef, velocity_ned)
 from ..models.interfaces import AerodynamicModel, AtmosphereModel
-from ..numerics.ops import ops_for
 from ..models.vehicle import Propulsion
+from ..numerics.ops import ops_for
 
 __all__ = ['PointMassModel', 'point_mass_rhs', 'point_mass_state', 'POINT_MASS_STATES',
            'POINT_MASS_CONTROLS']

@@ -41,8 +41,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from .constants import EARTH_MU_M3_S2, EARTH_RADIUS_M, EARTH_ROTATION_RATE_RAD_S
-from ..numerics.ops import ops_for
 from ..config.params import Config, param
+from ..numerics.ops import ops_for
 
 __all__ = [
     'Earth', 'FlightAngles', 'OrbitalElements',

@@ -49,13 +49,13 @@ import casadi as ca
 import numpy as np
 
 from .config import InverseConfig
-from ..numerics.compiled import compile_function
+from .laws import law_expression, profile_expression
 from ..dynamics.common import BufferedFunction
 from ..dynamics.rigid_body import rigid_body_loads, RigidBodyModel
 from ..earth.frames import (dcm_BN_from_flight_angles, dcm_from_quaternion, dcm_NE, Earth,
                             earth_rate_E, ecef_to_spherical, flight_angles, matmul, norm3,
                             quaternion_rates, speed_and_path_angles)
-from .laws import law_expression, profile_expression
+from ..numerics.compiled import compile_function
 from ..numerics.ops import CA
 
 __all__ = ['InverseError', 'InverseSimulation', 'StepResult', 'OUTPUT_SCALE']

@@ -22,12 +22,12 @@ import numpy as np
 
 from .config import InverseConfig
 from .engine import InverseSimulation
-from ..numerics.compiled import compile_function
+from .pulses import PulseTrain
 from ..dynamics.common import BufferedFunction
+from ..dynamics.propagation import discrete_step_function
 from ..dynamics.rigid_body import RigidBodyModel
 from ..models.interfaces import AtmosphereModel
-from ..dynamics.propagation import discrete_step_function
-from .pulses import PulseTrain
+from ..numerics.compiled import compile_function
 
 __all__ = ['InverseRun', 'StepIntegrator', 'trimmed_engine', 'run_inverse', 'chattering_index']
 

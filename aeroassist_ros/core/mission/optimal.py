@@ -31,14 +31,14 @@ from typing import Any
 
 import numpy as np
 
-from ..planner.problems.plane_change import PlaneChangeConfig, PlaneChangePlanner
-from ..earth.frames import DEFAULT_EARTH, Earth
 from .histories import from_inverse_run
-from ..inverse.config import AttitudeGains, CostConfig, InverseConfig
-from ..inverse.run import run_inverse
-from ..config.params import Config, ConfigError, param
 from .scenarios import ScenarioHeader
 from .summary import final_orbit, summarize
+from ..config.params import Config, ConfigError, param
+from ..earth.frames import DEFAULT_EARTH, Earth
+from ..inverse.config import AttitudeGains, CostConfig, InverseConfig
+from ..inverse.run import run_inverse
+from ..planner.problems.plane_change import PlaneChangeConfig, PlaneChangePlanner
 
 __all__ = ['OptimalInverseSettings', 'OptimalScenario', 'inverse_config_for_plan',
            'pass_summary', 'plan_profiles', 'run_optimal_scenario', 'window_of']

@@ -17,12 +17,12 @@ from typing import Any
 
 import numpy as np
 
-from ..models.atmosphere import US76Atmosphere
-from ..dynamics.rigid_body import RigidBodyModel
 from .histories import from_inverse_run, write_histories
-from ..inverse.run import run_inverse
 from .scenarios import load_scenario, Scenario
 from .summary import summarize
+from ..dynamics.rigid_body import RigidBodyModel
+from ..inverse.run import run_inverse
+from ..models.atmosphere import US76Atmosphere
 from ..models.vehicle import Vehicle
 
 __all__ = ['build_model', 'run_scenario', 'run_inverse_scenario', 'surface_limits',

@@ -18,9 +18,9 @@ import difflib
 from pathlib import Path
 from typing import Any
 
-from ..inverse.config import InverseConfig
 from ..config.params import Config, ConfigError, load_yaml, param
 from ..config.resources import config_dir
+from ..inverse.config import InverseConfig
 from ..models.vehicle import load_vehicle, Vehicle
 
 __all__ = ['InverseScenario', 'PaperValues', 'Scenario', 'ScenarioHeader', 'list_scenarios',
@@ -166,5 +166,5 @@ def _split_overrides(overrides: list[str] | dict[str, Any] | None) -> dict[str, 
         return {}
     if isinstance(overrides, dict):
         return dict(overrides)
-    from ..config.params import _parse_assignments
-    return _parse_assignments(list(overrides), '--set')
+    from ..config.params import parse_assignments
+    return parse_assignments(list(overrides), '--set')

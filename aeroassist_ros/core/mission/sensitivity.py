@@ -24,10 +24,10 @@ import dataclasses
 import math
 from typing import Any
 
+from ..models.vehicle import load_vehicle
 from ..planner.problems.plane_change import (PlaneChangeConfig, PlaneChangePlanner,
                                              PlaneChangeUnreachable)
 from ..planner.solve import PlannerError
-from ..models.vehicle import load_vehicle
 
 __all__ = ['SENSITIVITY_CASES', 'SensitivityCase', 'sensitivity_study']
 

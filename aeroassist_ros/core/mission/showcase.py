@@ -14,12 +14,12 @@ from typing import Any
 
 import numpy as np
 
-from ..models.atmosphere import US76Atmosphere
+from .histories import heating_along
 from ..dynamics.point_mass import point_mass_state, PointMassModel
+from ..dynamics.propagation import altitude_crossing, apoapsis, propagate, PropagatorConfig
 from ..earth.frames import (circular_speed, DEFAULT_EARTH, earth_relative_circular_speed,
                             orbital_period)
-from .histories import heating_along
-from ..dynamics.propagation import altitude_crossing, apoapsis, propagate, PropagatorConfig
+from ..models.atmosphere import US76Atmosphere
 from ..models.vehicle import load_vehicle, Vehicle
 
 __all__ = ['VARIANTS', 'format_showcase', 'showcase']

@@ -18,10 +18,10 @@ import dataclasses
 from pathlib import Path
 from typing import Any, TYPE_CHECKING
 
-from ..earth.constants import (DEG, STANDARD_GRAVITY_M_S2, STEFAN_BOLTZMANN_W_M2_K4,
-                               W_PER_M2_PER_W_PER_CM2)
 from ..config.params import Config, ConfigError, param
 from ..config.resources import config_dir, data_path
+from ..earth.constants import (DEG, STANDARD_GRAVITY_M_S2, STEFAN_BOLTZMANN_W_M2_K4,
+                               W_PER_M2_PER_W_PER_CM2)
 
 if TYPE_CHECKING:
     from .aero import TransitionAerodynamics

@@ -63,8 +63,8 @@ from . import heating, rarefied
 from .panels import (build_reference_geometry, FlowCondition, panel_loads, ReferenceGeometry,
                      wind_direction_B)
 from .table import AeroTable, COEFFICIENT_NAMES, load_table
-from ...earth.constants import DEG
 from ..interfaces import AeroCoefficients, ControlDeflections
+from ...earth.constants import DEG
 from ...numerics.ops import is_symbolic, ops_for
 
 if TYPE_CHECKING:

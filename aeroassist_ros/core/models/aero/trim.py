@@ -39,9 +39,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ...numerics.compiled import cache_dir
-from ...earth.constants import DEG
 from ..interfaces import AeroCoefficients, ControlDeflections
+from ...earth.constants import DEG
+from ...numerics.compiled import cache_dir
 from ...numerics.ops import is_symbolic
 
 __all__ = ['TrimmedAerodynamics']

@@ -63,19 +63,19 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ...earth.kepler import apoapsis_state, coast_to_radius, relative_state, state_to_inertial
 from ..ocp import BoundaryConstraint, InitialGuess, OptimalControlProblem, PathConstraint, Variable
 from ..solve import IpoptSettings, OcpSolver, PlannerError
 from ..transcription import TranscriptionSettings
-from ...earth.constants import DEG
+from ...config.params import Config, ConfigError, param
 from ...dynamics.common import BufferedFunction, flight_condition
 from ...dynamics.point_mass import point_mass_rhs, POINT_MASS_STATES, PointMassModel
-from ...earth.frames import DEFAULT_EARTH, Earth
-from ...models.interfaces import AerodynamicModel, AtmosphereModel
-from ...numerics.ops import ops_for
-from ...config.params import Config, ConfigError, param
 from ...dynamics.propagation import altitude_crossing, custom_event, propagate, PropagatorConfig
+from ...earth.constants import DEG
+from ...earth.frames import DEFAULT_EARTH, Earth
+from ...earth.kepler import apoapsis_state, coast_to_radius, relative_state, state_to_inertial
+from ...models.interfaces import AerodynamicModel, AtmosphereModel
 from ...models.vehicle import Vehicle
+from ...numerics.ops import ops_for
 
 __all__ = ['CONSTANT_NAMES', 'CONTROL_NAMES', 'FLIGHT_CONTROL_NAMES', 'FLIGHT_STATES',
            'GUESS_VARIANTS', 'GuessSettings', 'PARAMETER_NAMES', 'PlaneChangeConfig',

@@ -36,12 +36,12 @@ from typing import Any, TYPE_CHECKING
 
 import numpy as np
 
-from ...earth.kepler import relative_state, state_to_inertial
 from .propulsive import propulsive_plane_change, PropulsiveComparison
 from ..solution import OcpSolution
 from ...dynamics.point_mass import POINT_MASS_STATES, PointMassModel
-from ...earth.frames import orbital_elements
 from ...dynamics.propagation import propagate, PropagatorConfig
+from ...earth.frames import orbital_elements
+from ...earth.kepler import relative_state, state_to_inertial
 
 if TYPE_CHECKING:
     from .plane_change import PlaneChangeProblem

@@ -30,8 +30,8 @@ from typing import Any
 import numpy as np
 
 from ..ocp import InitialGuess, OptimalControlProblem, PathConstraint, Variable
-from ...numerics.ops import ops_for
 from ...config.params import Config, ConfigError, param
+from ...numerics.ops import ops_for
 
 
 __all__ = ['BETTS_FINAL_LATITUDE_DEG', 'BETTS_FINAL_TIME_S', 'ShuttleSettings', 'density_kg_m3',

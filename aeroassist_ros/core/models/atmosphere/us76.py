@@ -1,14 +1,8 @@
 # Copyright 2026 aeroassist_ros maintainers
 # SPDX-License-Identifier: Apache-2.0
 """
-Atmosphere models (DESIGN.md section 4.3): US Standard Atmosphere 1976 and an exponential law.
+The US Standard Atmosphere 1976 (the default atmosphere, DESIGN.md section 4.3).
 
-Both classes implement :class:`~aeroassist_ros.core.models.interfaces.AtmosphereModel`: ``properties(h)``
-takes a geometric altitude [m] as a float, a numpy array or a CasADi SX/MX/DM expression and
-returns :class:`~aeroassist_ros.core.models.interfaces.AtmosphereProperties` of the same kind.
-
-US Standard Atmosphere 1976
----------------------------
 Reference: *U.S. Standard Atmosphere, 1976*, NOAA-S/T 76-1562 / NASA-TM-X-74335 (below: "the
 Standard"). The values come from the PyPI package ``ussa1976``, tabulated once when a
 :class:`US76Atmosphere` is built (about 50 ms, cached per configuration; no table file is shipped,
@@ -61,13 +55,6 @@ Outside 0-1000 km (never a silent wrong value):
   1000 km; pressure and mean free path are C0 there (their log-slope changes by the gradient of the
   mean molar mass). Above :data:`EXTRAPOLATION_CEILING_M` the values are held (density < 1e-190
   kg/m^3, i.e. vacuum), which keeps exp() from overflowing.
-
-Exponential atmosphere
-----------------------
-rho = rho0 exp(-h / H) at all altitudes, with constant temperature, molar mass and gamma; used for
-Betts' Space Shuttle reentry benchmark (J. T. Betts, *Practical Methods for Optimal Control and
-Estimation Using Nonlinear Programming*, 2nd ed., SIAM 2010, section 6.1: rho0 = 0.002378
-slug/ft^3, H = 23 800 ft), see :meth:`ExponentialAtmosphere.betts_shuttle`.
 """
 
 from __future__ import annotations
@@ -82,17 +69,15 @@ import numpy as np
 from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import BSpline, make_interp_spline
 
-from ..earth.constants import BOLTZMANN_J_K, US76_GAS_CONSTANT_J_KMOL_K
-from .interfaces import AtmosphereModel, AtmosphereProperties
-from ..numerics.ops import is_symbolic, ops_for
-from ..config.params import Config, ConfigError, param
+from ..interfaces import AtmosphereProperties
+from ...config.params import Config, ConfigError, param
+from ...earth.constants import US76_GAS_CONSTANT_J_KMOL_K
+from ...numerics.ops import is_symbolic, ops_for
 
-__all__ = [
-    'AtmosphereConfig', 'BETTS_SHUTTLE_DENSITY_KG_M3', 'BETTS_SHUTTLE_SCALE_HEIGHT_M',
-    'EXTRAPOLATION_CEILING_M', 'ExponentialAtmosphere', 'ExponentialConfig', 'US76_MAX_ALTITUDE_M',
-    'US76_MIN_ALTITUDE_M', 'US76Atmosphere', 'US76Config', 'US76Table', 'atmosphere_function',
-    'build_atmosphere', 'us76_knots', 'us76_table',
-]
+__all__ = ['AIR_GAMMA', 'COLLISION_DIAMETER_M', 'EXTRAPOLATION_CEILING_M', 'GAS_CONSTANT_J_MOL_K',
+           'SEA_LEVEL_MOLAR_MASS_KG_MOL', 'US76_MAX_ALTITUDE_M', 'US76_MIN_ALTITUDE_M',
+           'US76Atmosphere', 'US76Config', 'US76Table', 'us76_knots', 'us76_table']
+
 
 #: Validity range of the US Standard Atmosphere 1976 in geometric altitude [m].
 US76_MIN_ALTITUDE_M = 0.0
@@ -100,21 +85,14 @@ US76_MAX_ALTITUDE_M = 1_000_000.0
 #: Above this altitude [m] the extrapolated US76 values are held (vacuum; avoids overflow).
 EXTRAPOLATION_CEILING_M = 1.0e8
 
-#: Exact unit conversions (international foot, slug = lbf s^2/ft).
-FOOT_M = 0.3048
-SLUG_KG = 14.593902937206364
-#: Betts' Space Shuttle reentry atmosphere (Betts 2010, section 6.1), converted to SI.
-BETTS_SHUTTLE_DENSITY_KG_M3 = 0.002378 * SLUG_KG / FOOT_M**3
-BETTS_SHUTTLE_SCALE_HEIGHT_M = 23_800.0 * FOOT_M
-
 #: Universal gas constant of the Standard [J/(mol K)].
-_GAS_CONSTANT_J_MOL_K = US76_GAS_CONSTANT_J_KMOL_K / 1000.0
+GAS_CONSTANT_J_MOL_K = US76_GAS_CONSTANT_J_KMOL_K / 1000.0
 #: Sea-level mean molar mass of air M0 [kg/mol] (the Standard, Table 3).
-_SEA_LEVEL_MOLAR_MASS_KG_MOL = 0.0289644
+SEA_LEVEL_MOLAR_MASS_KG_MOL = 0.0289644
 #: Ratio of specific heats of air below 86 km (the Standard, eq. 50).
-_AIR_GAMMA = 1.4
+AIR_GAMMA = 1.4
 #: Mean effective collision diameter sigma [m] (the Standard, section 1.3.9).
-_COLLISION_DIAMETER_M = 3.65e-10
+COLLISION_DIAMETER_M = 3.65e-10
 #: Base of the upper atmosphere Z7 [m] (the Standard: 86 km geometric).
 _Z7_M = 86_000.0
 #: The Standard's Table 8: molecular-weight ratio M/M0 from 80 to 86 km, every 0.5 km.
@@ -134,9 +112,6 @@ _MONATOMIC_PRODUCTS = ('O', 'He', 'H')
 _OXYGEN_CORRECTION_POINTS = 1401
 #: Spline channels, in order.
 _CHANNELS = ('log_density', 'log_pressure', 'temperature', 'log_mean_free_path', 'gamma')
-
-
-# -- configuration ---------------------------------------------------------------------------
 
 
 @dataclasses.dataclass(frozen=True)
@@ -168,46 +143,6 @@ class US76Config(Config):
         if self.refined_step_m > self.table_step_m:
             raise ConfigError(f'refined_step_m: {self.refined_step_m} m must not exceed '
                               f'table_step_m {self.table_step_m} m')
-
-
-@dataclasses.dataclass(frozen=True)
-class ExponentialConfig(Config):
-    """Parameters of :class:`ExponentialAtmosphere` (defaults: Betts' Space Shuttle problem)."""
-
-    rho0_kg_m3: float = param(
-        BETTS_SHUTTLE_DENSITY_KG_M3, unit='kg/m^3', minimum=1e-300,
-        description='Density at zero altitude (Betts: 0.002378 slug/ft^3)')
-    scale_height_m: float = param(
-        BETTS_SHUTTLE_SCALE_HEIGHT_M, unit='m', minimum=1.0,
-        description='Density scale height H in rho0 exp(-h/H) (Betts: 23800 ft)')
-    temperature_K: float = param(
-        288.15, unit='K', minimum=1.0, description='Constant temperature')
-    molar_mass_kg_mol: float = param(
-        _SEA_LEVEL_MOLAR_MASS_KG_MOL, unit='kg/mol', minimum=1e-4, maximum=1.0,
-        description='Constant mean molar mass (US76 M0 by default)')
-    ratio_of_specific_heats: float = param(
-        _AIR_GAMMA, unit='1', minimum=1.0001, maximum=1.6667,
-        description='Constant ratio of specific heats gamma')
-
-
-@dataclasses.dataclass(frozen=True)
-class AtmosphereConfig(Config):
-    """Choice of atmosphere model and its parameters (YAML key ``atmosphere``)."""
-
-    KIND = 'atmosphere'
-
-    model: str = param('us76', unit='1', choices=('us76', 'exponential'),
-                       description='Atmosphere model: US Standard Atmosphere 1976 or exponential')
-    us76: US76Config = dataclasses.field(default_factory=US76Config)
-    exponential: ExponentialConfig = dataclasses.field(default_factory=ExponentialConfig)
-
-
-def build_atmosphere(config: AtmosphereConfig | None = None) -> AtmosphereModel:
-    """Atmosphere model selected by ``config.model`` (default: US76 with default settings)."""
-    config = AtmosphereConfig() if config is None else config
-    if config.model == 'us76':
-        return US76Atmosphere(config.us76)
-    return ExponentialAtmosphere.from_config(config.exponential)
 
 
 # -- US76 table ------------------------------------------------------------------------------
@@ -268,7 +203,7 @@ def us76_table(altitude_m: Any, correct_oxygen: bool = True) -> US76Table:
     density = np.array(data['rho'].values, dtype=float)
     number_raw = np.array(data['n_tot'].values, dtype=float)
     mfp_raw = np.array(data['mfp'].values, dtype=float)
-    gamma = np.full(z.shape, _AIR_GAMMA)
+    gamma = np.full(z.shape, AIR_GAMMA)
     number = number_raw.copy()
 
     low = z <= _Z7_M  # ussa1976's own split: its low-altitude formulas include 86 km
@@ -511,84 +446,3 @@ class US76Atmosphere:
             density_kg_m3=density, temperature_K=temperature, pressure_Pa=pressure,
             speed_of_sound_m_s=xp.sqrt(gamma * pressure / density),
             mean_free_path_m=xp.exp(log_mfp), ratio_of_specific_heats=gamma)
-
-
-class ExponentialAtmosphere:
-    """
-    Exponential density law rho = rho0 exp(-h / H) with constant temperature and composition.
-
-    Parameters
-    ----------
-    rho0_kg_m3
-        Density at zero altitude [kg/m^3].
-    scale_height_m
-        Density scale height H [m].
-    temperature_K
-        Constant temperature [K] (for pressure, speed of sound and mean free path).
-    molar_mass_kg_mol
-        Constant mean molar mass [kg/mol].
-    ratio_of_specific_heats
-        Constant gamma; the speed of sound is sqrt(gamma R* T / M).
-
-    Notes
-    -----
-    Valid at every altitude (the law is the model). Pressure p = rho R* T / M; mean free path
-    lambda = sqrt(2) k T / (2 pi sigma^2 p) with the US76 collision diameter sigma = 3.65e-10 m.
-    Betts' Space Shuttle values: :meth:`betts_shuttle`.
-
-    """
-
-    def __init__(self, rho0_kg_m3: float, scale_height_m: float, temperature_K: float = 288.15,
-                 molar_mass_kg_mol: float = _SEA_LEVEL_MOLAR_MASS_KG_MOL,
-                 ratio_of_specific_heats: float = _AIR_GAMMA) -> None:
-        self.config = ExponentialConfig(
-            rho0_kg_m3=rho0_kg_m3, scale_height_m=scale_height_m, temperature_K=temperature_K,
-            molar_mass_kg_mol=molar_mass_kg_mol, ratio_of_specific_heats=ratio_of_specific_heats)
-        c = self.config
-        self._specific_gas_constant = _GAS_CONSTANT_J_MOL_K / c.molar_mass_kg_mol
-        self._speed_of_sound = math.sqrt(
-            c.ratio_of_specific_heats * self._specific_gas_constant * c.temperature_K)
-        # lambda = sqrt(2) k T / (2 pi sigma^2 p) = _mfp_density / rho
-        self._mfp_density = math.sqrt(2.0) * BOLTZMANN_J_K / (
-            2.0 * math.pi * _COLLISION_DIAMETER_M**2 * self._specific_gas_constant)
-
-    @classmethod
-    def from_config(cls, config: ExponentialConfig) -> ExponentialAtmosphere:
-        """Build from an :class:`ExponentialConfig`."""
-        return cls(**dataclasses.asdict(config))
-
-    @classmethod
-    def betts_shuttle(cls) -> ExponentialAtmosphere:
-        """Betts' Space Shuttle reentry atmosphere: 0.002378 slug/ft^3, H = 23 800 ft (SI)."""
-        return cls(BETTS_SHUTTLE_DENSITY_KG_M3, BETTS_SHUTTLE_SCALE_HEIGHT_M)
-
-    def properties(self, altitude_m: Any) -> AtmosphereProperties:
-        """Free-stream properties at altitude ``altitude_m`` [m] (float, array or CasADi)."""
-        xp = ops_for(altitude_m)
-        if not xp.symbolic:
-            altitude_m = np.asarray(altitude_m, dtype=float) if np.ndim(altitude_m) else \
-                float(altitude_m)
-            if not np.all(np.isfinite(altitude_m)):
-                raise ValueError(f'altitude_m: must be finite, got {altitude_m!r}')
-        c = self.config
-        density = c.rho0_kg_m3 * xp.exp(-altitude_m / c.scale_height_m)
-        zero = 0.0 * altitude_m  # gives the constants the kind and shape of the input
-        return AtmosphereProperties(
-            density_kg_m3=density, temperature_K=zero + c.temperature_K,
-            pressure_Pa=density * (self._specific_gas_constant * c.temperature_K),
-            speed_of_sound_m_s=zero + self._speed_of_sound,
-            mean_free_path_m=self._mfp_density / density,
-            ratio_of_specific_heats=zero + c.ratio_of_specific_heats)
-
-
-def atmosphere_function(model: AtmosphereModel, symbol: Any = ca.SX,
-                        name: str = 'atmosphere') -> ca.Function:
-    """
-    Build the CasADi Function ``altitude_m -> (density_kg_m3, temperature_K, ...)``.
-
-    Works for any :class:`AtmosphereModel`. Outputs are named like the fields of
-    :class:`AtmosphereProperties`; ``symbol`` is ``ca.SX`` or ``ca.MX``.
-    """
-    h = symbol.sym('altitude_m')
-    props = model.properties(h)
-    return ca.Function(name, [h], list(props), ['altitude_m'], list(AtmosphereProperties._fields))
