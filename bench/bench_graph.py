@@ -48,7 +48,7 @@ def _load(name: str):
 
 def _core_rate(scenario: str, duration: float) -> dict:
     from aeroassist_ros.core.inverse.run import run_inverse
-    from aeroassist_ros.core.mission.runner import build_model, surface_limits
+    from aeroassist_ros.core.mission.model import build_model, surface_limits
     from aeroassist_ros.core.mission.scenarios import load_scenario
 
     loaded = load_scenario(scenario, [f'inverse.duration_s={duration}'])

@@ -107,7 +107,7 @@ def _publish_times(env: dict, subscribers: int, count: int, pause_s: float) -> d
 
 def _compute_times(count: int, pause_s: float) -> dict:
     from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
-    from aeroassist_ros.core.mission.runner import build_model, surface_limits
+    from aeroassist_ros.core.mission.model import build_model, surface_limits
     from aeroassist_ros.core.mission.scenarios import load_scenario
 
     scenario = load_scenario('case3_nominal')

@@ -214,7 +214,7 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
 def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
     """Hits and misses (disturbed states) give the bytes a responder without prediction gives."""
     from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
-    from aeroassist_ros.core.mission.runner import build_model, surface_limits
+    from aeroassist_ros.core.mission.model import build_model, surface_limits
     from aeroassist_ros.ros.convert import joint_state_codec
     from aeroassist_ros.ros.nodes.inverse import InverseResponder
 
@@ -254,7 +254,7 @@ def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
 
 def test_speculation_gives_up_on_states_it_never_predicts():
     from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
-    from aeroassist_ros.core.mission.runner import build_model, surface_limits
+    from aeroassist_ros.core.mission.model import build_model, surface_limits
     from aeroassist_ros.ros.convert import joint_state_codec
     from aeroassist_ros.ros.nodes.inverse import InverseResponder
 
@@ -691,7 +691,7 @@ def test_the_contract_names_what_the_analysis_reads():
 def test_the_compiled_heating_equals_the_core_heating():
     from aeroassist_ros.core.dynamics.common import BufferedFunction
     from aeroassist_ros.core.mission.histories import heating_along
-    from aeroassist_ros.core.mission.runner import build_model
+    from aeroassist_ros.core.mission.model import build_model
     from aeroassist_ros.ros.nodes.dynamics import heating_function
 
     scenario = load_scenario('case1')

@@ -17,7 +17,8 @@ from aeroassist_ros.core.inverse.engine import InverseSimulation
 from aeroassist_ros.core.inverse.pulses import PulseTrain
 from aeroassist_ros.core.inverse.run import (chattering_index, roll_law_gain, run_inverse,
                                              trimmed_engine)
-from aeroassist_ros.core.mission.runner import build_model, run_inverse_scenario, surface_limits
+from aeroassist_ros.core.mission.model import build_model, surface_limits
+from aeroassist_ros.core.mission.runner import run_inverse_scenario
 from aeroassist_ros.core.mission.scenarios import load_scenario
 import numpy as np
 import pytest

@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from .histories import from_inverse_run
+from .model import build_model, surface_limits
 from .scenarios import ScenarioHeader
 from .summary import final_orbit, summarize
 from ..config.params import Config, ConfigError, param
@@ -197,15 +198,14 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
     errors, propellant of the pass in the 6-DOF, control extremes, chattering, cost) and the
     orbit the 6-DOF leaves the window on (``inverse.exit_orbit``).
     """
-    from .runner import build_model, surface_limits
     started = time.perf_counter()
     config: OptimalScenario = scenario.config
     if plan is None:
-        planner = PlaneChangePlanner(config.planner, scenario.vehicle)
+        planner = PlaneChangePlanner(config.planner, scenario.vehicle, scenario.atmosphere)
         plan = planner.solve(config.planner.delta_i_deg)
     start, end = window_of(plan.profiles, config.inverse.window_dynamic_pressure_Pa)
     inverse_config = inverse_config_for_plan(config.inverse, plan.profiles, start, end)
-    model = build_model(scenario.vehicle)
+    model = build_model(scenario.vehicle, scenario.atmosphere)
     limits, rates = surface_limits(scenario.vehicle)
     run = run_inverse(inverse_config, model, limits, rates, progress,
                       plan_profiles(plan.profiles, start, end))

@@ -18,30 +18,13 @@ from typing import Any
 import numpy as np
 
 from .histories import from_inverse_run, write_histories
+from .model import build_model, surface_limits
+from .optimal import run_optimal_scenario
 from .scenarios import load_scenario, Scenario
 from .summary import summarize
-from ..dynamics.rigid_body import RigidBodyModel
 from ..inverse.run import run_inverse
-from ..models.atmosphere import US76Atmosphere
-from ..models.vehicle import Vehicle
 
-__all__ = ['build_model', 'run_scenario', 'run_inverse_scenario', 'surface_limits',
-           'write_summary']
-
-
-def build_model(vehicle: Vehicle) -> RigidBodyModel:
-    """Rigid-body equations of ``vehicle`` in the US Standard Atmosphere 1976."""
-    return RigidBodyModel(vehicle.mass, vehicle.propulsion, vehicle.aerodynamics,
-                          US76Atmosphere())
-
-
-def surface_limits(
-        vehicle: Vehicle) -> tuple[tuple[tuple[float, float], ...], tuple[float, ...]]:
-    """Return (deflection limits, rate limits) of elevator, aileron, rudder [rad, rad/s]."""
-    cs = vehicle.control_surfaces
-    surfaces = (cs.elevator, cs.aileron, cs.rudder)
-    return (tuple(s.deflection_limits_rad for s in surfaces),
-            tuple(s.max_rate_rad_s for s in surfaces))
+__all__ = ['run_scenario', 'run_inverse_scenario', 'write_summary']
 
 
 def run_inverse_scenario(scenario: Scenario,
@@ -49,7 +32,7 @@ def run_inverse_scenario(scenario: Scenario,
                          ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """Run an ``inverse`` scenario; return (histories, summary)."""
     started = time.perf_counter()
-    model = build_model(scenario.vehicle)
+    model = build_model(scenario.vehicle, scenario.atmosphere)
     limits, rates = surface_limits(scenario.vehicle)
     config = scenario.config.inverse
     run = run_inverse(config, model, limits, rates, progress)
@@ -97,7 +80,6 @@ def run_scenario(name: str, out_dir: str | Path, overrides: list[str] | None = N
     """
     scenario = load_scenario(name, overrides)
     if scenario.kind != 'inverse':
-        from .optimal import run_optimal_scenario
         histories, summary = run_optimal_scenario(scenario, progress)
     else:
         histories, summary = run_inverse_scenario(scenario, progress)

@@ -21,6 +21,8 @@ from typing import Any
 from ..config.params import Config, ConfigError, load_yaml, param
 from ..config.resources import config_dir
 from ..inverse.config import InverseConfig
+from ..models.atmosphere import AtmosphereConfig, build_atmosphere
+from ..models.interfaces import AtmosphereModel
 from ..models.vehicle import load_vehicle, Vehicle
 
 __all__ = ['InverseScenario', 'PaperValues', 'Scenario', 'ScenarioHeader', 'list_scenarios',
@@ -50,11 +52,12 @@ class PaperValues(Config):
 
 @dataclasses.dataclass(frozen=True)
 class ScenarioHeader(Config):
-    """What every scenario file has: its description, vehicle and the paper's values."""
+    """What every scenario file has: its description, vehicle, atmosphere and the paper's values."""
 
     description: str = param('', unit='', description='One line shown by `aeroassist scenarios`')
     vehicle: str = param('reference_spacecraft', unit='',
                          description='Vehicle: name in config/vehicles or a YAML path')
+    atmosphere: AtmosphereConfig = dataclasses.field(default_factory=AtmosphereConfig)
     paper: PaperValues = dataclasses.field(default_factory=PaperValues)
 
 
@@ -86,12 +89,14 @@ def scenario_class(kind: str) -> type[Config]:
 
 @dataclasses.dataclass(frozen=True)
 class Scenario:
-    """A loaded scenario: its name, validated configuration and vehicle."""
+    """A loaded scenario: its name, validated configuration, vehicle and atmosphere."""
 
     name: str
     config: Any
     vehicle: Vehicle
     path: Path
+    #: The atmosphere the run flies (``config.atmosphere``, built once at load).
+    atmosphere: AtmosphereModel
 
     @property
     def kind(self) -> str:
@@ -158,7 +163,8 @@ def load_scenario(name: str, overrides: list[str] | dict[str, Any] | None = None
     if scenario_items:
         config = config.with_overrides(scenario_items, source='--set')
     vehicle = load_vehicle(config.vehicle, overrides=vehicle_items or None)
-    return Scenario(name=path.stem, config=config, vehicle=vehicle, path=path)
+    return Scenario(name=path.stem, config=config, vehicle=vehicle, path=path,
+                    atmosphere=build_atmosphere(config.atmosphere))
 
 
 def _split_overrides(overrides: list[str] | dict[str, Any] | None) -> dict[str, Any]:

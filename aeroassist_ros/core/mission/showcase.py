@@ -19,7 +19,8 @@ from ..dynamics.point_mass import point_mass_state, PointMassModel
 from ..dynamics.propagation import altitude_crossing, apoapsis, propagate, PropagatorConfig
 from ..earth.frames import (circular_speed, DEFAULT_EARTH, earth_relative_circular_speed,
                             orbital_period)
-from ..models.atmosphere import US76Atmosphere
+from ..models.atmosphere import build_atmosphere
+from ..models.interfaces import AtmosphereModel
 from ..models.vehicle import load_vehicle, Vehicle
 
 __all__ = ['VARIANTS', 'format_showcase', 'showcase']
@@ -29,7 +30,7 @@ __all__ = ['VARIANTS', 'format_showcase', 'showcase']
 VARIANTS = ('reference_spacecraft', 'reference_spacecraft_rarefied')
 
 
-def _aerothermal_row(vehicle: Vehicle, atmosphere: US76Atmosphere, altitude_m: float,
+def _aerothermal_row(vehicle: Vehicle, atmosphere: AtmosphereModel, altitude_m: float,
                      speed_m_s: float) -> dict[str, float]:
     props = atmosphere.properties(altitude_m)
     aero = vehicle.aerodynamics
@@ -61,7 +62,7 @@ def showcase(vehicle: Vehicle | None = None, speed_m_s: float = 7315.0,
 
     """
     vehicle = vehicle or load_vehicle()
-    atmosphere = US76Atmosphere()
+    atmosphere = build_atmosphere()
     earth = DEFAULT_EARTH
     altitudes = (75e3, 80e3, 85e3, 90e3)
     rows = [_aerothermal_row(vehicle, atmosphere, h, speed_m_s) for h in altitudes]

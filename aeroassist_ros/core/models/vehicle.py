@@ -87,12 +87,18 @@ class Aerodynamics(Config):
     """
     Reference quantities, free-molecular surface parameters and the Table 1 database.
 
-    See :mod:`.aerodynamics` for the model. The defaults are the paper's Fig. 1 and Table 1;
-    the Knudsen reference length is the calibration of DESIGN.md 4.4 (Kn = 0.07 at 80 km with
-    the US76 mean free path 4.4023e-3 m); set it to the overall length (8.62 m) for the
-    uncalibrated definition Kn = lambda / L.
+    See :mod:`aeroassist_ros.core.models.aero` for the model. The defaults are the paper's
+    Fig. 1 and Table 1 read literally (DESIGN.md 4.4): Kn = lambda / L with the overall length
+    L = 8.62 m, and Table 1 placed at that Knudsen number at 80 km. ``model`` picks the
+    aerodynamic model: ``transition`` (default) corrects Table 1 for the flight's Mach and
+    Knudsen numbers with the bridged panel model; ``table`` flies Table 1 (and the control
+    surfaces) at the table's condition at every altitude, the paper's statement that the
+    coefficients "do not practically change" taken as the model.
     """
 
+    model: str = param('transition', unit='1', choices=('transition', 'table'),
+                       description='Aerodynamic model: transition (Table 1 corrected for Mach and '
+                                   'Knudsen) or table (Table 1 at its condition everywhere)')
     reference_area_m2: float = param(26.62, unit='m^2', minimum=1e-6,
                                      description='Reference (planform) area S')
     overall_length_m: float = param(8.62, unit='m', minimum=1e-6,

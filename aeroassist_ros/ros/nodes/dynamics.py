@@ -42,16 +42,16 @@ from typing import Any
 
 import numpy as np
 
+from .inverse import graph_problem
 from .. import convert
 from ..contract import control_names, FLIGHT_EXTRA_NAMES, STATE_VECTOR_NAMES
-from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main, stop_exit_code
-from .inverse import graph_problem
 from ..lockstep import LockstepServer, LockstepTimeout
-from ...core.numerics.compiled import compile_function
+from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main, stop_exit_code
+from ...core.config.params import param
 from ...core.dynamics.common import BufferedFunction
 from ...core.inverse.run import StepIntegrator
-from ...core.config.params import param
-from ...core.mission.runner import build_model
+from ...core.mission.model import build_model
+from ...core.numerics.compiled import compile_function
 
 __all__ = ['DynamicsNodeConfig', 'StateViews', 'heating_function', 'main']
 

@@ -40,14 +40,14 @@ import numpy as np
 
 from .. import convert
 from ..contract import control_names, plan_from_joints, SATURATION_LIMITS, STATE_VECTOR_NAMES
-from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main
 from ..lockstep import LockstepClient, LockstepError
+from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main
+from ...core.config.params import param
 from ...core.dynamics.common import BufferedFunction
 from ...core.inverse.config import InverseConfig
 from ...core.inverse.engine import InverseSimulation, StepResult
 from ...core.inverse.run import StepIntegrator, trimmed_engine
-from ...core.config.params import param
-from ...core.mission.runner import build_model, surface_limits
+from ...core.mission.model import build_model, surface_limits
 
 __all__ = ['InverseNodeConfig', 'InverseResponder', 'GraphProblem', 'graph_problem',
            'plan_of_profile', 'state_message', 'main']

@@ -211,6 +211,10 @@ class TransitionAerodynamics:
         h_beta = x0 * ca.tanh((beta - b_c) / x0)
         slope = self._residual_slope_function()(point)
         extension = value + slope[:, 0] * h_alpha + slope[:, 1] * h_beta
+        if aero.model == 'table':
+            # Table 1 at its own condition at every flight condition (vehicle key docstring).
+            mach, knudsen = aero.table_mach, aero.table_knudsen
+            temperature = aero.table_freestream_temperature_K
         body = ca.vertcat(*self.panel_coefficients(alpha, beta, mach, knudsen, controls,
                                                    temperature))
         return body + extension

@@ -973,8 +973,8 @@ class PlaneChangePlanner:
             from ...models.vehicle import load_vehicle
             vehicle = load_vehicle()
         if atmosphere is None:
-            from ...models.atmosphere import US76Atmosphere
-            atmosphere = US76Atmosphere()
+            from ...models.atmosphere import build_atmosphere
+            atmosphere = build_atmosphere()
         self.config = config or PlaneChangeConfig()
         self.problem = plane_change_problem(self.config, vehicle, atmosphere, earth, heating,
                                             objective)
