@@ -29,7 +29,7 @@ from aeroassist_ros.core.planner.problems.plane_change import (load_plane_change
                                                                PlaneChangeConfig,
                                                                PlaneChangePlanner,
                                                                PlaneChangeUnreachable)
-from aeroassist_ros.core.planner.problems.plane_change_result import PROFILE_UNITS
+from aeroassist_ros.core.planner.problems.plane_change.result import PROFILE_UNITS
 from aeroassist_ros.core.planner.problems.propulsive import (_three_impulse_delta_v,
                                                              propulsive_plane_change)
 import casadi as ca

@@ -11,7 +11,7 @@ independent propagator (unless ``--no-check``), prints a short summary and write
 
 ``summary.json``
     The summary of ``PlaneChangeResult.summary()``
-    (:mod:`aeroassist_ros.core.planner.problems.plane_change_result`; DESIGN.md section 7 keys, SI
+    (:mod:`aeroassist_ros.core.planner.problems.plane_change.result`; DESIGN.md section 7 keys, SI
     unless the name says otherwise): ``propellant_fraction``, ``delta_i_final_deg``,
     ``max_heat_rate_W_cm2``, ``max_wall_temperature_K``,
     ``final_orbit`` (``radius_m`` = semi-major axis, ``eccentricity``, ``inclination_deg``, from
@@ -29,7 +29,7 @@ independent propagator (unless ``--no-check``), prints a short summary and write
     ``wall_temperature_K``, ``lift_to_drag``, ``max_lift_to_drag`` and
     ``alpha_max_lift_to_drag_rad`` (NaN outside the pass), ``mach``, ``knudsen``,
     ``dynamic_pressure_Pa``. Units: ``PROFILE_UNITS`` of
-    :mod:`aeroassist_ros.core.planner.problems.plane_change_result`. Read with
+    :mod:`aeroassist_ros.core.planner.problems.plane_change.result`. Read with
     ``numpy.load('profiles.npz')``.
 
 Exit codes: 0 planned and checked, 1 planned but the re-integration check failed (files are

@@ -32,19 +32,19 @@ import dataclasses
 import json
 import math
 from pathlib import Path
-from typing import Any, TYPE_CHECKING
+from typing import Any
 
 import numpy as np
 
-from .propulsive import propulsive_plane_change, PropulsiveComparison
-from ..solution import OcpSolution
-from ...dynamics.point_mass import POINT_MASS_STATES, PointMassModel
-from ...dynamics.propagation import propagate, PropagatorConfig
-from ...earth.frames import orbital_elements
-from ...earth.kepler import relative_state, state_to_inertial
+from .guess import max_lift_to_drag
+from .problem import aero_forces, PlaneChangeProblem
+from ..propulsive import propulsive_plane_change, PropulsiveComparison
+from ...solution import OcpSolution
+from ....dynamics.point_mass import POINT_MASS_STATES, PointMassModel
+from ....dynamics.propagation import propagate, PropagatorConfig
+from ....earth.frames import orbital_elements
+from ....earth.kepler import relative_state, state_to_inertial
 
-if TYPE_CHECKING:
-    from .plane_change import PlaneChangeProblem
 
 #: Point-mass states (C8) at the head of the program's state vector (the attitude follows).
 _FLIGHT = len(POINT_MASS_STATES)
@@ -338,10 +338,9 @@ def _diagnostics(problem: PlaneChangeProblem, states: np.ndarray, controls: np.n
 def _outputs(problem: PlaneChangeProblem, states: np.ndarray, controls: np.ndarray,
              ld_max: bool) -> dict[str, np.ndarray]:
     """Heating, L/D, (L/D)max, inclinations along samples (numeric)."""
-    from .plane_change import _aero_forces, max_lift_to_drag
     n = states.shape[0]
     diag = _diagnostics(problem, states, controls)
-    lift, drag = _aero_forces(problem, states.T, controls[:, 0])
+    lift, drag = aero_forces(problem, states.T, controls[:, 0])
     incl, incl_rel = np.zeros(n), np.zeros(n)
     for k, x in enumerate(states):
         r, v = state_to_inertial(x, problem.earth)
