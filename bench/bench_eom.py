@@ -7,7 +7,8 @@ For the point-mass (C8) and rigid-body (6-DOF) equations, in vacuum and with the
 and the vehicle's aerodynamic model, prints the median over several runs of the time of one
 numpy RHS evaluation, one casadi.Function RHS evaluation called with numpy arguments (with and
 without conversion of the result to numpy) and through its zero-copy buffer
-(:class:`~aeroassist_ros.core.dynamics.BufferedFunction`), one buffered Jacobian and one buffered RK4
+(:class:`~aeroassist_ros.core.dynamics.BufferedFunction`), one buffered Jacobian and one buffered
+RK4
 step, then the throughput of
 :func:`~aeroassist_ros.core.dynamics.propagation.propagate` (``python bench/bench_eom.py``).
 """

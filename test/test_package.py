@@ -86,7 +86,8 @@ def test_colcon_build_and_test_in_a_scratch_workspace(tmp_path):
                              timeout=120)
     assert listing.returncode == 0, listing.stderr
     probe = subprocess.run(
-        [sys.executable, '-c', 'import aeroassist_ros.core.config.resources as r; print(r.config_dir())'],
+        [sys.executable, '-c',
+         'import aeroassist_ros.core.config.resources as r; print(r.config_dir())'],
         cwd=tmp_path, env=run_env, capture_output=True, text=True, timeout=120)
     assert probe.returncode == 0, probe.stderr
     assert Path(probe.stdout.strip()) == share / 'config'

@@ -3,7 +3,8 @@
 """
 Equations of motion: point mass (the paper's C8) and rigid body 6-DOF (C1-C7).
 
-Both are written once against :mod:`aeroassist_ros.core.numerics.ops`, so the same code gives a numeric
+Both are written once against :mod:`aeroassist_ros.core.numerics.ops`, so the same code gives a
+numeric
 right-hand side (numpy) and CasADi expressions; :class:`PointMassModel` and
 :class:`RigidBodyModel` bundle one vehicle and environment and build the ``casadi.Function``
 objects (right-hand side, Jacobians, outputs); :class:`BufferedFunction` evaluates any of them

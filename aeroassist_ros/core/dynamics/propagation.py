@@ -4,7 +4,8 @@
 Integration of the equations of motion in time, with control inputs and events.
 
 :func:`propagate` integrates a :class:`~aeroassist_ros.core.dynamics.PointMassModel` or
-:class:`~aeroassist_ros.core.dynamics.RigidBodyModel` with :func:`scipy.integrate.solve_ivp`, calling
+:class:`~aeroassist_ros.core.dynamics.RigidBodyModel` with :func:`scipy.integrate.solve_ivp`,
+calling
 the compiled ``casadi.Function`` right-hand side through its zero-copy buffer
 (:class:`~aeroassist_ros.core.dynamics.BufferedFunction`, a few microseconds per call) or the numpy
 code, under controls given as a

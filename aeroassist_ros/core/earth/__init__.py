@@ -1,3 +1,10 @@
 # Copyright 2026 aeroassist_ros maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""The Earth and motion about it: constants and the Earth model (:mod:`.constants`), frames, attitude and orbital elements (:mod:`.frames`), closed-form Kepler arcs (:mod:`.kepler`)."""
+"""
+The Earth and motion about it.
+
+- :mod:`.constants` -- physical constants and the Earth model's values (DESIGN.md 4.1);
+- :mod:`.frames` -- the Earth model, frames (ECI, ECEF, NED, body, wind), attitude
+  parametrizations and orbital elements;
+- :mod:`.kepler` -- closed-form two-body arcs (numeric or symbolic).
+"""

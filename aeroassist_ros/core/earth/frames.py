@@ -28,7 +28,8 @@ Quaternions are scalar first, q = (q0, q1, q2, q3), the "passive" convention of 
 (Section 1.8): :func:`dcm_from_quaternion` gives dcm_BX, and
 q' = 1/2 (-w.qv, q0 w + qv x w) with w the body rates relative to X in body axes.
 
-Functions marked "numeric or symbolic" are written once against :mod:`aeroassist_ros.core.numerics.ops`
+Functions marked "numeric or symbolic" are written once against
+:mod:`aeroassist_ros.core.numerics.ops`
 and accept floats, numpy arrays or CasADi symbols; the others are numeric (numpy) only.
 """
 
@@ -67,7 +68,8 @@ class Earth(Config):
     """
     Spherical, uniformly rotating Earth with inverse-square gravity (DESIGN.md section 4.1).
 
-    The defaults are the project constants of :mod:`aeroassist_ros.core.earth.constants`; other values
+    The defaults are the project constants of :mod:`aeroassist_ros.core.earth.constants`; other
+    values
     serve tests (a non-rotating Earth, no gravity) and other planets.
     """
 

@@ -5,7 +5,8 @@ Closed-form two-body arcs used by the plane-change planner (numeric or symbolic)
 
 The coasts of the aeroassisted plane change above the atmospheric interface are Kepler arcs;
 they are evaluated here in closed form, written once against ``xp``
-(:mod:`aeroassist_ros.core.numerics.ops`) so the same code runs with numpy (initial guess, reports) and
+(:mod:`aeroassist_ros.core.numerics.ops`) so the same code runs with numpy (initial guess, reports)
+and
 with CasADi SX (boundary conditions of the optimal-control problem, exact derivatives):
 
 * :func:`coast_to_radius` -- the state where a conic first reaches a given radius on its
@@ -14,7 +15,8 @@ with CasADi SX (boundary conditions of the optimal-control problem, exact deriva
   Applications*, 4th ed., Algorithms 5 and 6);
 * :func:`apoapsis_state` -- position and velocity at the apoapsis of a conic;
 * :func:`relative_state` / :func:`inertial_state` -- the point-mass state (V, gamma, psi_v, N,
-  E, R) of :mod:`aeroassist_ros.core.dynamics.point_mass` from an inertial position and velocity and
+  E, R) of :mod:`aeroassist_ros.core.dynamics.point_mass` from an inertial position and velocity
+  and
   back, in a frame whose z axis is the Earth's spin axis (ECI or ECEF at the instant: the
   geometry used here is invariant under rotations about z).
 

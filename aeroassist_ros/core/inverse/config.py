@@ -4,7 +4,8 @@
 Declaration of an inverse problem: outputs with their time laws, free controls, cost, settings.
 
 An inverse problem is declared, not coded (paper, Appendix B): a scenario file lists the desired
-outputs y_DES(t) with their laws (:mod:`aeroassist_ros.core.inverse.laws`), the free controls and, when
+outputs y_DES(t) with their laws (:mod:`aeroassist_ros.core.inverse.laws`), the free controls and,
+when
 the problem is redundant (more free controls than outputs), the cost J(x, u) minimised at each
 step. Angles are given in degrees at this edge (``initial_deg``); everything is converted to SI
 when the problem is built.

@@ -3,7 +3,8 @@
 """
 The ``optimal`` scenarios: plan the plane change, then inverse-simulate its atmospheric pass.
 
-The planner (:class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangePlanner`) gives the
+The planner (:class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangePlanner`) gives
+the
 minimum-propellant c.g. trajectory on the whole timeline (deorbit impulse at t = 0, coast,
 atmospheric pass, coast, circularization impulse). The inverse simulation then finds the
 controls (delta_T or nu_T, delta_e, delta_a, delta_r) that make the full 6-DOF vehicle fly the
@@ -168,7 +169,8 @@ def pass_summary(inner: dict[str, Any], start_s: float, duration_s: float,
     """
     Summarize the inverse-simulated pass: the ``inverse`` part of an optimal run's summary.
 
-    ``inner`` is the pass's own summary (:func:`aeroassist_ros.core.mission.summary.summarize`), the
+    ``inner`` is the pass's own summary (:func:`aeroassist_ros.core.mission.summary.summarize`),
+    the
     window starts at ``start_s`` [s] on the plan's time axis and lasts ``duration_s`` [s];
     ``final_state`` is the 6-DOF state at its end (its orbit is the exit orbit). Shared by the
     core-only run and the node graph, so both summaries have the same keys.

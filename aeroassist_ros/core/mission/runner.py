@@ -4,7 +4,8 @@
 Core-only run of a scenario: no ROS, same numbers as the node graph.
 
 :func:`run_scenario` loads a scenario, runs it through the core and writes ``summary.json``
-and ``histories.npz`` (format in :mod:`aeroassist_ros.core.mission.histories`) into the output folder.
+and ``histories.npz`` (format in :mod:`aeroassist_ros.core.mission.histories`) into the output
+folder.
 """
 
 from __future__ import annotations

@@ -52,7 +52,7 @@ class PaperValues(Config):
 
 @dataclasses.dataclass(frozen=True)
 class ScenarioHeader(Config):
-    """What every scenario file has: its description, vehicle, atmosphere and the paper's values."""
+    """What every scenario file has: description, vehicle, atmosphere and the paper's values."""
 
     description: str = param('', unit='', description='One line shown by `aeroassist scenarios`')
     vehicle: str = param('reference_spacecraft', unit='',

@@ -1,3 +1,11 @@
 # Copyright 2026 aeroassist_ros maintainers
 # SPDX-License-Identifier: Apache-2.0
-"""Model families of the vehicle and its environment: the interfaces they sit behind (:mod:`.interfaces`), the atmosphere (:mod:`.atmosphere`), the aerodynamics and heating (:mod:`.aero`) and the vehicle that holds them (:mod:`.vehicle`)."""
+"""
+Model families of the vehicle and its environment.
+
+- :mod:`.interfaces` -- the small interfaces every family implements;
+- :mod:`.atmosphere` -- US76, exponential, scaled; built by its ``build_atmosphere``;
+- :mod:`.aero` -- aerodynamics and heating in the transition regime, and the trimmed vehicle;
+- :mod:`.vehicle` -- the vehicle file (mass, propulsion, aerodynamics, surfaces, heating) and
+  the vehicle built from it.
+"""

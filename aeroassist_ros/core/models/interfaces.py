@@ -5,7 +5,8 @@ The small interfaces the model families sit behind (atmosphere, aerodynamics, he
 
 A user plugs in another vehicle or another atmosphere by providing an object with these methods;
 the equations of motion, the planner and the inverse simulation use nothing else. Every method
-takes floats, numpy arrays or CasADi symbols (see :mod:`aeroassist_ros.core.numerics.ops`) and returns
+takes floats, numpy arrays or CasADi symbols (see :mod:`aeroassist_ros.core.numerics.ops`) and
+returns
 the same kind.
 """
 

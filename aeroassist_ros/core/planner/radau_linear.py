@@ -28,7 +28,8 @@ from typing import Any
 
 import numpy as np
 
-from .transcription import _Builder, _sparse, RadauCollocation
+from .nlp import NlpBuilder, sparse_dm
+from .transcription import RadauCollocation
 
 __all__ = ['LinearControlRadau']
 
@@ -50,7 +51,7 @@ class LinearControlRadau(RadauCollocation):
         """Place the control variables at the interval edges."""
         return self.edges.copy()
 
-    def _collocated_controls(self, b: _Builder, nodes: np.ndarray) -> Any:
+    def _collocated_controls(self, b: NlpBuilder, nodes: np.ndarray) -> Any:
         """Interpolate the edge controls linearly to the collocation points."""
         d, n_int = self.degree, self.intervals
         n_col = n_int * d
@@ -60,4 +61,4 @@ class LinearControlRadau(RadauCollocation):
                 s = nodes[j + 1]
                 weights_u[k, k * d + j] = 1.0 - s
                 weights_u[k + 1, k * d + j] = s
-        return b.U @ _sparse(weights_u) if b.problem.nu else b.kind(0, n_col)
+        return b.U @ sparse_dm(weights_u) if b.problem.nu else b.kind(0, n_col)

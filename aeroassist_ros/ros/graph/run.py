@@ -59,7 +59,7 @@ from ..isolation import claim_run, DomainBusy, lock_file
 from ..nodes.planner import PlannerNodeConfig
 from ..nodes.recorder import dump_yaml, RecorderConfig
 from .supervisor import ChildSpec, ReadySpec, RunResult, Supervisor, SupervisorConfig
-from ...core.config.params import parse_assignments, Config, ConfigError, param
+from ...core.config.params import Config, ConfigError, param, parse_assignments
 from ...core.config.resources import config_dir
 from ...core.mission.scenarios import load_scenario, Scenario
 

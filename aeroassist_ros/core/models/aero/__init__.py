@@ -39,14 +39,13 @@ the same compiled ``casadi.Function`` as the symbolic one.
 from __future__ import annotations
 
 from .heating import (continuum_heat_transfer_coefficient, heat_rate_W_m2,
-                           radiative_heat_rate_W_m2, sutton_graves_heat_rate_W_m2,
-                           wall_temperature_K)
+                      radiative_heat_rate_W_m2, sutton_graves_heat_rate_W_m2, wall_temperature_K)
 from .model import (lift_to_drag_ratio, TransitionAerodynamics, wind_axes_coefficients,
-                         WindCoefficients)
+                    WindCoefficients)
 from .panels import build_reference_geometry, Panel, ReferenceGeometry, SurfaceGeometry
 from .rarefied import (bridge, bridging_weight, continuum_pressure_coefficient,
-                            fm_heat_transfer_coefficient, fm_pressure_coefficient,
-                            fm_shear_coefficient, speed_ratio, stagnation_pressure_coefficient)
+                       fm_heat_transfer_coefficient, fm_pressure_coefficient, fm_shear_coefficient,
+                       speed_ratio, stagnation_pressure_coefficient)
 from .table import AeroTable, COEFFICIENT_NAMES, load_table
 from ..interfaces import AeroCoefficients, ControlDeflections
 

@@ -3,7 +3,8 @@
 """
 Table 1 of the paper as a smooth interpolant of (alpha, beta).
 
-The data file ``core/models/aero/data/table1_m21_kn007.csv`` holds the printed values at M = 21, Kn = 0.07
+The data file ``core/models/aero/data/table1_m21_kn007.csv`` holds the printed values at M = 21, Kn
+= 0.07
 as true coefficients (the paper prints C_mx x 10, C_my x 10^3, C_mz x 10^3), body FRD axes,
 moments about the c.g., for alpha in [-45, 45] deg (13 values) and beta = 0, 5, 10 deg.
 

@@ -57,7 +57,8 @@ class TrimmedAerodynamics:
     """
     An aerodynamic model flown at the trim elevator: ``coefficients`` with C_my = 0 (module docs).
 
-    It satisfies :class:`~aeroassist_ros.core.models.interfaces.AerodynamicModel`, so the point-mass
+    It satisfies :class:`~aeroassist_ros.core.models.interfaces.AerodynamicModel`, so the
+    point-mass
     equations take it in place of the vehicle's model. Deflections passed to
     :meth:`coefficients` are increments about the trim (zero: the trimmed vehicle).
 
