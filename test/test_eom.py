@@ -15,7 +15,9 @@ from aeroassist_ros.core.dynamics import (lift_drag_coefficients, paper_state_fr
                                           rigid_body_rhs, rigid_body_state_from_flight,
                                           rigid_body_state_from_paper, RigidBodyModel,
                                           RigidBodySettings)
+from aeroassist_ros.core.earth import attitude as att
 from aeroassist_ros.core.earth import frames as fr
+from aeroassist_ros.core.earth import orbits as orb
 from aeroassist_ros.core.models.interfaces import (AeroCoefficients, AerodynamicModel,
                                                    AtmosphereModel, AtmosphereProperties,
                                                    ControlDeflections)
@@ -181,7 +183,7 @@ def test_lift_and_drag_of_a_newtonian_flat_plate():
 def test_circular_equatorial_orbit_is_an_equilibrium_of_c8():
     """At V = sqrt(mu/r) - omega r, eastbound at the equator in vacuum: V, gamma, psi_v fixed."""
     model = point_mass_model(None)
-    speed = fr.earth_relative_circular_speed(180e3)
+    speed = orb.earth_relative_circular_speed(180e3)
     x = point_mass_state(180e3, 0.0, 0.3, speed, 0.0, 0.0, 8562.0)
     rates = model.rhs(x, [0.0, 0.0, 0.0])
     assert abs(rates[0]) < 1e-12 and abs(rates[1]) < 1e-16 and abs(rates[2]) < 1e-16
@@ -216,7 +218,7 @@ def test_point_mass_agrees_with_rotating_frame_cartesian_integration():
 
     def cartesian(t, y):
         lat, lon, radius = fr.ecef_to_spherical(y[:3])
-        speed, gamma, heading = fr.speed_and_path_angles(fr.dcm_NE(lat, lon) @ y[3:6])
+        speed, gamma, heading = att.speed_and_path_angles(fr.dcm_NE(lat, lon) @ y[3:6])
         x = rigid_body_state_from_flight(radius - fr.DEFAULT_EARTH.radius_m, lat, lon, speed,
                                          gamma, heading, alpha, 0.0, bank, y[6])
         d = rb.rhs(x, [thrust, 0.0, 0.0, 0.0])
@@ -291,8 +293,8 @@ def test_state_from_flight_gives_back_the_flight_variables():
         assert out[name] == pytest.approx(value, abs=1e-15)
     # A body at rest in the local frame turns with it: inertial rates = frame rate.
     x0 = model.state_from_flight(**flight, rates_relative_to_ned=True)
-    c_bn = fr.dcm_BN_from_flight_angles(0.3, 0.05, -0.02, 0.6, -0.7)
-    v_n = fr.velocity_ned(7300.0, -0.02, 0.6)
+    c_bn = att.dcm_BN_from_flight_angles(0.3, 0.05, -0.02, 0.6, -0.7)
+    v_n = att.velocity_ned(7300.0, -0.02, 0.6)
     np.testing.assert_allclose(x0[10:13], c_bn @ fr.omega_NI_N(0.2, 6451e3, v_n), atol=1e-15)
     point_mass = point_mass_state_from_rigid_body(x)
     np.testing.assert_allclose(point_mass, point_mass_state(80e3, 0.2, -0.4, 7300.0, -0.02, 0.6,
@@ -362,7 +364,7 @@ def test_vacuum_thrust_accelerates_along_body_x():
     model = rigid_body_model(None, earth)
     x = model.state_from_flight(500e3, 0.3, 0.2, 100.0, 0.1, 0.4, 0.2, -0.1, 0.5, 6000.0)
     d = model.rhs(x, [60e3, 0.0, 0.0, 0.0])
-    body_x_e = fr.dcm_from_quaternion(x[6:10])[0]
+    body_x_e = att.dcm_from_quaternion(x[6:10])[0]
     np.testing.assert_allclose(d[3:6], 60e3 / 6000.0 * body_x_e, rtol=1e-13, atol=1e-13)
     assert d[13] == pytest.approx(-60e3 / (400.0 * 9.80665), rel=1e-15)
 

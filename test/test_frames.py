@@ -5,7 +5,9 @@
 import math
 
 from aeroassist_ros.core.config.params import ConfigError
+from aeroassist_ros.core.earth import attitude as att
 from aeroassist_ros.core.earth import frames as fr
+from aeroassist_ros.core.earth import orbits as orb
 import casadi as ca
 import numpy as np
 import pytest
@@ -42,7 +44,7 @@ def test_earth_rejects_out_of_range_values_naming_the_field():
 
 def test_earth_relative_speed_of_circular_equatorial_orbit_at_180_km_is_7322():
     """DESIGN.md 4.1 / the paper's V_i: about 7322 m/s."""
-    speed = fr.earth_relative_circular_speed(180e3)
+    speed = orb.earth_relative_circular_speed(180e3)
     assert abs(speed - 7322.0) < 1.0
     radius = EARTH.radius_m + 180e3
     assert speed == pytest.approx(math.sqrt(EARTH.mu_m3_s2 / radius)
@@ -108,14 +110,14 @@ def test_ned_axes_point_north_east_down():
 
 def test_euler_dcm_quaternion_round_trips(rng):
     for roll, pitch, yaw in _random_euler(rng):
-        dcm = fr.dcm_BN_from_euler(roll, pitch, yaw)
+        dcm = att.dcm_BN_from_euler(roll, pitch, yaw)
         _close(dcm @ dcm.T, np.eye(3))
-        _close(fr.euler_from_dcm_BN(dcm), [roll, pitch, yaw])
-        quat = fr.quaternion_from_euler(roll, pitch, yaw)
-        _close(fr.dcm_from_quaternion(quat), dcm)
-        q2 = fr.quaternion_from_dcm(dcm)
+        _close(att.euler_from_dcm_BN(dcm), [roll, pitch, yaw])
+        quat = att.quaternion_from_euler(roll, pitch, yaw)
+        _close(att.dcm_from_quaternion(quat), dcm)
+        q2 = att.quaternion_from_dcm(dcm)
         _close(q2 * np.sign(q2[0]), quat * np.sign(quat[0]))
-        _close(fr.euler_from_quaternion(quat), [roll, pitch, yaw])
+        _close(att.euler_from_quaternion(quat), [roll, pitch, yaw])
 
 
 def test_euler_matrix_is_the_papers_L_BV():
@@ -128,20 +130,20 @@ def test_euler_matrix_is_the_papers_L_BV():
          s(chi) * s(theta) * s(psi) + c(chi) * c(psi), s(chi) * c(theta)],
         [c(chi) * s(theta) * c(psi) + s(chi) * s(psi),
          c(chi) * s(theta) * s(psi) - s(chi) * c(psi), c(chi) * c(theta)]])
-    _close(fr.dcm_BN_from_euler(chi, theta, psi), l_bv)
+    _close(att.dcm_BN_from_euler(chi, theta, psi), l_bv)
 
 
 def test_quaternion_product_composes_rotations():
-    qa = fr.quaternion_from_euler(0.1, 0.2, 0.3)
-    qb = fr.quaternion_from_euler(-0.5, 0.4, 1.2)
-    _close(fr.dcm_from_quaternion(fr.quaternion_multiply(qa, qb)),
-           fr.dcm_from_quaternion(qb) @ fr.dcm_from_quaternion(qa))
+    qa = att.quaternion_from_euler(0.1, 0.2, 0.3)
+    qb = att.quaternion_from_euler(-0.5, 0.4, 1.2)
+    _close(att.dcm_from_quaternion(att.quaternion_multiply(qa, qb)),
+           att.dcm_from_quaternion(qb) @ att.dcm_from_quaternion(qa))
 
 
 def test_shepperd_handles_every_branch():
     for dcm in (np.eye(3), np.diag([1.0, -1.0, -1.0]), np.diag([-1.0, 1.0, -1.0]),
                 np.diag([-1.0, -1.0, 1.0])):
-        _close(fr.dcm_from_quaternion(fr.quaternion_from_dcm(dcm)), dcm)
+        _close(att.dcm_from_quaternion(att.quaternion_from_dcm(dcm)), dcm)
 
 
 def test_euler_kinematics_agree_with_quaternion_kinematics():
@@ -150,27 +152,27 @@ def test_euler_kinematics_agree_with_quaternion_kinematics():
         return np.array([0.3 * math.sin(0.7 * t), 0.2 + 0.1 * math.cos(1.3 * t), -0.15 * t])
 
     def euler_ode(t, e):
-        return fr.euler_rates(e[0], e[1], rates(t))
+        return att.euler_rates(e[0], e[1], rates(t))
 
     def quat_ode(t, q):
-        return fr.quaternion_rates(q, rates(t))
+        return att.quaternion_rates(q, rates(t))
 
     e0 = np.array([0.2, -0.3, 0.5])
     t_end = 4.0
     e = solve_ivp(euler_ode, (0, t_end), e0, method='DOP853', rtol=1e-12, atol=1e-13).y[:, -1]
-    q = solve_ivp(quat_ode, (0, t_end), fr.quaternion_from_euler(*e0), method='DOP853',
+    q = solve_ivp(quat_ode, (0, t_end), att.quaternion_from_euler(*e0), method='DOP853',
                   rtol=1e-12, atol=1e-13).y[:, -1]
-    _close(fr.dcm_from_quaternion(q), fr.dcm_BN_from_euler(*e), tol=1e-9)
+    _close(att.dcm_from_quaternion(q), att.dcm_BN_from_euler(*e), tol=1e-9)
     assert np.linalg.norm(q) == pytest.approx(1.0, abs=1e-10)
 
 
 def test_quaternion_normalization_term_pulls_back_to_unit_norm():
-    q = 1.1 * fr.quaternion_from_euler(0.1, 0.2, 0.3)
+    q = 1.1 * att.quaternion_from_euler(0.1, 0.2, 0.3)
     omega = np.array([0.1, -0.2, 0.3])
-    q_dot = fr.quaternion_rates(q, omega, normalization_gain_1_s=2.0)
+    q_dot = att.quaternion_rates(q, omega, normalization_gain_1_s=2.0)
     assert q @ q_dot < 0.0
     unit = q / np.linalg.norm(q)
-    _close(fr.quaternion_rates(unit, omega, 2.0), fr.quaternion_rates(unit, omega), tol=1e-15)
+    _close(att.quaternion_rates(unit, omega, 2.0), att.quaternion_rates(unit, omega), tol=1e-15)
 
 
 # -- velocity and wind angles ------------------------------------------------------------------
@@ -180,28 +182,28 @@ def test_velocity_and_flight_angle_round_trips(rng):
         speed = rng.uniform(10.0, 8e3)
         gamma, heading = rng.uniform(-1.4, 1.4), rng.uniform(-math.pi, math.pi)
         alpha, beta, bank = rng.uniform(-1.0, 1.0), rng.uniform(-0.5, 0.5), rng.uniform(-3, 3)
-        v_n = fr.velocity_ned(speed, gamma, heading)
-        _close(fr.speed_and_path_angles(v_n), [speed, gamma, heading], scale=speed)
-        v_b = fr.velocity_body(speed, alpha, beta)
-        _close(fr.aerodynamic_angles(v_b), [speed, alpha, beta], scale=speed)
-        c_bn = fr.dcm_BN_from_flight_angles(alpha, beta, gamma, heading, bank)
+        v_n = att.velocity_ned(speed, gamma, heading)
+        _close(att.speed_and_path_angles(v_n), [speed, gamma, heading], scale=speed)
+        v_b = att.velocity_body(speed, alpha, beta)
+        _close(att.aerodynamic_angles(v_b), [speed, alpha, beta], scale=speed)
+        c_bn = att.dcm_BN_from_flight_angles(alpha, beta, gamma, heading, bank)
         _close(c_bn @ v_n, v_b, scale=speed)
-        _close(fr.flight_angles(c_bn, v_n), [speed, alpha, beta, gamma, heading, bank],
+        _close(att.flight_angles(c_bn, v_n), [speed, alpha, beta, gamma, heading, bank],
                scale=speed)
 
 
 def test_heading_is_measured_from_east_toward_north():
-    _close(fr.velocity_ned(1.0, 0.0, 0.0), [0.0, 1.0, 0.0])
-    _close(fr.velocity_ned(1.0, 0.0, 0.5 * math.pi), [1.0, 0.0, 0.0])
-    _close(fr.velocity_ned(1.0, 0.5 * math.pi, 0.0), [0.0, 0.0, -1.0])
+    _close(att.velocity_ned(1.0, 0.0, 0.0), [0.0, 1.0, 0.0])
+    _close(att.velocity_ned(1.0, 0.0, 0.5 * math.pi), [1.0, 0.0, 0.0])
+    _close(att.velocity_ned(1.0, 0.5 * math.pi, 0.0), [0.0, 0.0, -1.0])
 
 
 def test_positive_bank_is_right_wing_down_and_tilts_lift_south_when_eastbound():
     """Standard aerospace bank (Stevens & Lewis): sigma > 0 rolls the right wing down."""
-    c_bn = fr.dcm_BN_from_flight_angles(0.0, 0.0, 0.0, 0.0, math.radians(30.0))
+    c_bn = att.dcm_BN_from_flight_angles(0.0, 0.0, 0.0, 0.0, math.radians(30.0))
     right_wing_n = c_bn[1]
     assert right_wing_n[2] > 0.0           # right wing has a Down component
-    lift_n = -fr.dcm_WN(0.0, 0.0, math.radians(30.0))[2]
+    lift_n = -att.dcm_WN(0.0, 0.0, math.radians(30.0))[2]
     assert lift_n[0] < 0.0                 # lift has a South (negative North) component
     assert lift_n[2] < 0.0                 # and an Up component
     _close(lift_n, [-0.5, 0.0, -math.sqrt(3.0) / 2.0])
@@ -229,13 +231,13 @@ def test_symbolic_and_numeric_frames_agree():
     euler = ca.SX.sym('e', 3)
     f = ca.Function('f', [lat, lon, euler],
                     [ca.vec(fr.dcm_NE(lat, lon)),
-                     ca.vec(fr.dcm_BN_from_euler(euler[0], euler[1], euler[2])),
-                     fr.quaternion_from_euler(euler[0], euler[1], euler[2])])
+                     ca.vec(att.dcm_BN_from_euler(euler[0], euler[1], euler[2])),
+                     att.quaternion_from_euler(euler[0], euler[1], euler[2])])
     args = (0.3, -1.2, np.array([0.1, 0.2, -0.4]))
     out = f(*args)
     _close(np.asarray(out[0]).reshape(3, 3, order='F'), fr.dcm_NE(0.3, -1.2))
-    _close(np.asarray(out[1]).reshape(3, 3, order='F'), fr.dcm_BN_from_euler(*args[2]))
-    _close(np.asarray(out[2]).ravel(), fr.quaternion_from_euler(*args[2]))
+    _close(np.asarray(out[1]).reshape(3, 3, order='F'), att.dcm_BN_from_euler(*args[2]))
+    _close(np.asarray(out[2]).ravel(), att.quaternion_from_euler(*args[2]))
 
 
 # -- orbits ------------------------------------------------------------------------------------
@@ -245,7 +247,7 @@ def test_orbital_elements_of_vallado_example_2_5():
     mu = 398600.4418e9
     r = np.array([6524.834, 6862.875, 6448.296]) * 1e3
     v = np.array([4.901327, 5.533756, -1.976341]) * 1e3
-    el = fr.orbital_elements(r, v, mu)
+    el = orb.orbital_elements(r, v, mu)
     assert el.kind == 'elliptical inclined'
     assert el.semi_latus_rectum_m == pytest.approx(11067.790e3, abs=10.0)
     assert el.semi_major_axis_m == pytest.approx(36127.343e3, abs=10.0)
@@ -263,10 +265,10 @@ def test_orbital_elements_of_vallado_example_2_5():
     (1.7, 0.5, 'hyperbolic inclined')])
 def test_orbital_elements_round_trip(ecc, incl, kind):
     p = 8.0e6
-    r, v = fr.state_from_orbital_elements(p, ecc, incl, 1.1, 2.0, 0.6)
-    el = fr.orbital_elements(r, v)
+    r, v = orb.state_from_orbital_elements(p, ecc, incl, 1.1, 2.0, 0.6)
+    el = orb.orbital_elements(r, v)
     assert el.kind == kind
-    r2, v2 = fr.state_from_orbital_elements(
+    r2, v2 = orb.state_from_orbital_elements(
         el.semi_latus_rectum_m, el.eccentricity, el.inclination_rad, el.raan_rad,
         el.argument_of_periapsis_rad, el.true_anomaly_rad)
     _close(r2, r, tol=1e-9, scale=1e7)
@@ -280,19 +282,19 @@ def test_inclination_identities(rng):
         lat, lon = rng.uniform(-1.2, 1.2), rng.uniform(-3.0, 3.0)
         heading = rng.uniform(-math.pi, math.pi)
         r_e = fr.geodetic_to_ecef(lat, lon, 1e5)
-        v_e = fr.dcm_NE(lat, lon).T @ fr.velocity_ned(7e3, 0.0, heading)
-        assert fr.inclination(r_e, v_e) == pytest.approx(
+        v_e = fr.dcm_NE(lat, lon).T @ att.velocity_ned(7e3, 0.0, heading)
+        assert orb.inclination(r_e, v_e) == pytest.approx(
             math.acos(math.cos(lat) * math.cos(heading)), abs=1e-12)
-        assert fr.plane_angle(np.array([0.0, 0.0, 1.0]), r_e, v_e) == pytest.approx(
-            fr.inclination(r_e, v_e), abs=1e-12)
+        assert orb.plane_angle(np.array([0.0, 0.0, 1.0]), r_e, v_e) == pytest.approx(
+            orb.inclination(r_e, v_e), abs=1e-12)
 
 
 def test_orbital_elements_rejects_degenerate_state():
     with pytest.raises(ValueError, match='not parallel'):
-        fr.orbital_elements([7e6, 0.0, 0.0], [1e3, 0.0, 0.0])
+        orb.orbital_elements([7e6, 0.0, 0.0], [1e3, 0.0, 0.0])
 
 
 def test_kepler_period():
     a = 7.0e6
-    assert fr.orbital_period(a) == pytest.approx(2 * math.pi * math.sqrt(a ** 3 / 3.986004418e14),
-                                                 rel=1e-15)
+    assert orb.orbital_period(a) == pytest.approx(2 * math.pi * math.sqrt(a ** 3 / 3.986004418e14),
+                                                  rel=1e-15)

@@ -168,7 +168,7 @@ def test_the_bag_reads_back_identically_with_three_readers(runs):
 
 def test_the_state_views_in_the_bag_are_the_state_vector(runs):
     """Odometry, NavSatFix and the flight vector (serialized by codecs) match state/vector."""
-    from aeroassist_ros.core.earth.frames import dcm_from_quaternion
+    from aeroassist_ros.core.earth.attitude import dcm_from_quaternion
     from scipy.spatial.transform import Rotation
 
     by_topic = {}

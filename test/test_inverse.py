@@ -179,7 +179,7 @@ def _specific_force_E(scenario, model, states, controls):
     C_X, C_Y, C_Z at the state's alpha, beta, Mach, Kn, free-stream temperature and the
     deflections, times q S, rotated with the state's attitude quaternion.
     """
-    from aeroassist_ros.core.earth.frames import dcm_from_quaternion
+    from aeroassist_ros.core.earth.attitude import dcm_from_quaternion
     out = model.outputs_along(states)
     temperature = np.asarray(model.atmosphere.properties(out['altitude']).temperature_K,
                              dtype=float)

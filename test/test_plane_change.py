@@ -20,9 +20,10 @@ from aeroassist_ros.commands import plan as plan_command
 from aeroassist_ros.core.config.params import ConfigError
 from aeroassist_ros.core.dynamics.point_mass import PointMassModel
 from aeroassist_ros.core.dynamics.propagation import altitude_crossing, propagate, PropagatorConfig
-from aeroassist_ros.core.earth.frames import DEFAULT_EARTH, orbital_elements
+from aeroassist_ros.core.earth.frames import DEFAULT_EARTH
 from aeroassist_ros.core.earth.kepler import (apoapsis_state, coast_to_radius, relative_state,
                                               state_to_inertial)
+from aeroassist_ros.core.earth.orbits import orbital_elements
 from aeroassist_ros.core.models.vehicle import load_vehicle
 from aeroassist_ros.core.planner import TranscriptionSettings
 from aeroassist_ros.core.planner.problems.plane_change import (load_plane_change_config,

@@ -12,7 +12,9 @@ from aeroassist_ros.core.dynamics.propagation import (altitude_crossing, apoapsi
                                                       discrete_step_function, Event, mass_below,
                                                       periapsis, PiecewiseConstantControls,
                                                       propagate, PropagatorConfig)
+from aeroassist_ros.core.earth import attitude as att
 from aeroassist_ros.core.earth import frames as fr
+from aeroassist_ros.core.earth import orbits as orb
 from aeroassist_ros.core.models.vehicle import MassProperties, Propulsion
 import casadi as ca
 import numpy as np
@@ -30,7 +32,7 @@ C = PROPULSION.exhaust_velocity_m_s
 
 def kepler_state(r0, v0, dt):
     """Analytic two-body propagation by Kepler's equation (elliptic orbit)."""
-    el = fr.orbital_elements(r0, v0, MU)
+    el = orb.orbital_elements(r0, v0, MU)
     e = el.eccentricity
     half_nu = el.true_anomaly_rad / 2.0
     ecc_anomaly0 = 2.0 * math.atan(math.sqrt((1 - e) / (1 + e)) * math.tan(half_nu))
@@ -41,8 +43,8 @@ def kepler_state(r0, v0, dt):
         ecc_anomaly -= (ecc_anomaly - e * math.sin(ecc_anomaly) - mean) / (
             1 - e * math.cos(ecc_anomaly))
     nu = 2.0 * math.atan(math.sqrt((1 + e) / (1 - e)) * math.tan(ecc_anomaly / 2))
-    return fr.state_from_orbital_elements(el.semi_latus_rectum_m, e, el.inclination_rad,
-                                          el.raan_rad, el.argument_of_periapsis_rad, nu, MU)
+    return orb.state_from_orbital_elements(el.semi_latus_rectum_m, e, el.inclination_rad,
+                                           el.raan_rad, el.argument_of_periapsis_rad, nu, MU)
 
 
 def inertial_state(model, t, x):
@@ -56,10 +58,10 @@ def inertial_state(model, t, x):
 
 def orbit_start(model, a=7.0e6, e=0.1, incl=0.5, nu=0.3):
     """Return the initial state of ``model`` on a given inertial orbit at t = 0."""
-    r_i, v_i = fr.state_from_orbital_elements(a * (1 - e * e), e, incl, 0.3, 0.7, nu)
+    r_i, v_i = orb.state_from_orbital_elements(a * (1 - e * e), e, incl, 0.3, 0.7, nu)
     r_e, v_e = fr.position_eci_to_ecef(r_i, 0.0), fr.velocity_eci_to_ecef(r_i, v_i, 0.0)
     lat, lon, radius = fr.ecef_to_spherical(r_e)
-    speed, gamma, heading = fr.speed_and_path_angles(fr.dcm_NE(lat, lon) @ v_e)
+    speed, gamma, heading = att.speed_and_path_angles(fr.dcm_NE(lat, lon) @ v_e)
     if isinstance(model, PointMassModel):
         return point_mass_state(radius - EARTH.radius_m, lat, lon, speed, gamma, heading,
                                 8000.0), (r_i, v_i)
@@ -91,11 +93,11 @@ def test_kepler_orbit_invariants_period_and_apses(kind):
                                                absolute_tolerance=1e-10))
     assert result.success and result.terminated_by is None
 
-    energy0 = fr.specific_energy(r0, v0)
+    energy0 = orb.specific_energy(r0, v0)
     h0 = np.cross(r0, v0)
     for t, x in zip(result.t, result.states):
         r, v = inertial_state(model, t, x)
-        assert abs(fr.specific_energy(r, v) / energy0 - 1.0) < 1e-9
+        assert abs(orb.specific_energy(r, v) / energy0 - 1.0) < 1e-9
         assert np.linalg.norm(np.cross(r, v) - h0) < 1e-9 * np.linalg.norm(h0)
 
     peri = result.events['periapsis'].t
@@ -116,7 +118,7 @@ def test_circular_equatorial_orbit_at_180_km(kind):
     """V = 7322.66 m/s relative, eastbound at the equator: altitude and V stay fixed."""
     model = (PointMassModel(PROPULSION) if kind == 'point_mass'
              else RigidBodyModel(MASS, PROPULSION))
-    speed = fr.earth_relative_circular_speed(180e3)
+    speed = orb.earth_relative_circular_speed(180e3)
     assert abs(speed - 7322.0) < 1.0
     if kind == 'point_mass':
         x0 = point_mass_state(180e3, 0.0, 0.0, speed, 0.0, 0.0, 8562.0)
@@ -152,7 +154,7 @@ def test_vacuum_burn_matches_the_rocket_equation_rigid_body():
     assert m1 == pytest.approx(8562.0 - thrust * 120.0 / C, rel=1e-12)
     _, v0 = inertial_state(model, 0.0, x0)
     _, v1 = inertial_state(model, 120.0, result.final_state)
-    body_x_i = fr.dcm_IE(0.0) @ fr.dcm_from_quaternion(x0[6:10])[0]
+    body_x_i = fr.dcm_IE(0.0) @ att.dcm_from_quaternion(x0[6:10])[0]
     np.testing.assert_allclose(v1 - v0, C * math.log(8562.0 / m1) * body_x_i, rtol=0,
                                atol=1e-8 * C)
 
@@ -199,7 +201,7 @@ def test_torque_free_tumbling_conserves_energy_and_inertial_angular_momentum():
     for t, x in zip(result.t, result.states):
         omega = x[10:13]
         energy.append(0.5 * omega @ inertia @ omega)
-        c_ib = fr.dcm_IE(t) @ fr.dcm_from_quaternion(x[6:10]).T
+        c_ib = fr.dcm_IE(t) @ att.dcm_from_quaternion(x[6:10]).T
         momentum.append(c_ib @ inertia @ omega)
     energy, momentum = np.array(energy), np.array(momentum)
     assert np.max(np.abs(energy / energy[0] - 1.0)) < 1e-9
@@ -230,9 +232,9 @@ def test_point_mass_and_rigid_body_agree_when_the_attitude_follows_alpha_sigma()
         lat, lon, radius = fr.ecef_to_spherical(x[:3])
         c_ne = fr.dcm_NE(lat, lon)
         v_n = c_ne @ x[3:6]
-        speed, gamma, heading = fr.speed_and_path_angles(v_n)
-        c_bn = fr.dcm_from_quaternion(x[6:10]) @ c_ne.T
-        error = c_bn @ fr.dcm_BN_from_flight_angles(alpha, 0.0, gamma, heading, bank).T
+        speed, gamma, heading = att.speed_and_path_angles(v_n)
+        c_bn = att.dcm_from_quaternion(x[6:10]) @ c_ne.T
+        error = c_bn @ att.dcm_BN_from_flight_angles(alpha, 0.0, gamma, heading, bank).T
         phi = 0.5 * np.array([error[1, 2] - error[2, 1], error[2, 0] - error[0, 2],
                               error[0, 1] - error[1, 0]])
         omega = x[10:13]

@@ -351,7 +351,7 @@ def test_a_codec_refuses_values_that_are_not_one_block():
 
 
 def test_odometry_of_a_core_state_equals_the_checked_path():
-    from aeroassist_ros.core.earth.frames import dcm_from_quaternion
+    from aeroassist_ros.core.earth.attitude import dcm_from_quaternion
     rng = np.random.default_rng(11)
     for _ in range(50):
         q = rng.normal(size=4)

@@ -827,7 +827,8 @@ class RunData:
         step midpoints. On-off thrust without the impulse excess cannot be separated from the
         aerodynamic force at the step scale: an AnalysisError says so.
         """
-        from ..core.earth.frames import DEFAULT_EARTH, dcm_from_quaternion
+        from ..core.earth.attitude import dcm_from_quaternion
+        from ..core.earth.frames import DEFAULT_EARTH
         if not self.has('state/x'):
             raise AnalysisError(f'run {self.scenario}: L/D from forces needs the internal '
                                 'state history state/x')

@@ -795,7 +795,7 @@ def odometry_values_of_state(x: np.ndarray, *,
     about x, so the ROS quaternion (x, y, z, w) is (q0, q3, -q2, -q1), with w >= 0. Equal to
     the checked path to rounding (a test compares them).
     """
-    from ..core.earth.frames import dcm_from_quaternion as dcm_of_core_quaternion
+    from ..core.earth.attitude import dcm_from_quaternion as dcm_of_core_quaternion
     q = x[6:10] / math.sqrt(float(x[6:10] @ x[6:10]))
     dcm_BE = np.asarray(dcm_of_core_quaternion(q), dtype=float)
     values = np.zeros(ODOMETRY_VALUES)

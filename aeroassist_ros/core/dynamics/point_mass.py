@@ -49,8 +49,9 @@ from typing import Any
 import numpy as np
 
 from .common import aerodynamic_coefficients, EquationSet, flight_condition, lift_drag_coefficients
-from ..earth.frames import (dcm_NE, DEFAULT_EARTH, Earth, earth_rate_E, inclination, matmul,
-                            spherical_to_ecef, velocity_ned)
+from ..earth.attitude import velocity_ned
+from ..earth.frames import dcm_NE, DEFAULT_EARTH, Earth, earth_rate_E, matmul, spherical_to_ecef
+from ..earth.orbits import inclination
 from ..models.interfaces import AerodynamicModel, AtmosphereModel
 from ..models.vehicle import Propulsion
 from ..numerics.ops import ops_for

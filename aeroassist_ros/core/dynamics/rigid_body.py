@@ -55,11 +55,12 @@ import numpy as np
 
 from .common import aerodynamic_coefficients, EquationSet, flight_condition
 from ..config.params import Config, param
-from ..earth.frames import (aerodynamic_angles, dcm_BN_from_euler, dcm_BN_from_flight_angles,
-                            dcm_from_quaternion, dcm_NE, DEFAULT_EARTH, Earth, earth_rate_E,
-                            ecef_to_spherical, euler_from_dcm_BN, flight_angles, geodetic_to_ecef,
-                            inclination, matmul, norm3, omega_NI_N, quaternion_from_dcm,
-                            quaternion_rates, spherical_to_ecef, velocity_body, velocity_ned)
+from ..earth.attitude import (aerodynamic_angles, dcm_BN_from_euler, dcm_BN_from_flight_angles,
+                              dcm_from_quaternion, euler_from_dcm_BN, flight_angles,
+                              quaternion_from_dcm, quaternion_rates, velocity_body, velocity_ned)
+from ..earth.frames import (dcm_NE, DEFAULT_EARTH, Earth, earth_rate_E, ecef_to_spherical,
+                            geodetic_to_ecef, matmul, norm3, omega_NI_N, spherical_to_ecef)
+from ..earth.orbits import inclination
 from ..models.interfaces import AerodynamicModel, AtmosphereModel, ControlDeflections
 from ..models.vehicle import MassProperties, Propulsion
 from ..numerics.ops import ops_for

@@ -52,9 +52,9 @@ from .config import InverseConfig
 from .laws import law_expression, profile_expression
 from ..dynamics.common import BufferedFunction
 from ..dynamics.rigid_body import rigid_body_loads, RigidBodyModel
-from ..earth.frames import (dcm_BN_from_flight_angles, dcm_from_quaternion, dcm_NE, Earth,
-                            earth_rate_E, ecef_to_spherical, flight_angles, matmul, norm3,
-                            quaternion_rates, speed_and_path_angles)
+from ..earth.attitude import (dcm_BN_from_flight_angles, dcm_from_quaternion, flight_angles,
+                              quaternion_rates, speed_and_path_angles)
+from ..earth.frames import dcm_NE, Earth, earth_rate_E, ecef_to_spherical, matmul, norm3
 from ..numerics.compiled import compile_function
 from ..numerics.ops import CA
 

@@ -17,8 +17,8 @@ import numpy as np
 from .histories import heating_along
 from ..dynamics.point_mass import point_mass_state, PointMassModel
 from ..dynamics.propagation import altitude_crossing, apoapsis, propagate, PropagatorConfig
-from ..earth.frames import (circular_speed, DEFAULT_EARTH, earth_relative_circular_speed,
-                            orbital_period)
+from ..earth.frames import DEFAULT_EARTH
+from ..earth.orbits import circular_speed, earth_relative_circular_speed, orbital_period
 from ..models.atmosphere import build_atmosphere
 from ..models.interfaces import AtmosphereModel
 from ..models.vehicle import load_vehicle, Vehicle

@@ -22,7 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from ..earth.frames import DEFAULT_EARTH, Earth, orbital_elements
+from ..earth.frames import DEFAULT_EARTH, Earth
+from ..earth.orbits import orbital_elements
 from ..inverse.run import chattering_index
 
 __all__ = ['control_spans', 'final_orbit', 'summarize']

@@ -42,8 +42,8 @@ from ..propulsive import propulsive_plane_change, PropulsiveComparison
 from ...solution import OcpSolution
 from ....dynamics.point_mass import POINT_MASS_STATES, PointMassModel
 from ....dynamics.propagation import propagate, PropagatorConfig
-from ....earth.frames import orbital_elements
 from ....earth.kepler import relative_state, state_to_inertial
+from ....earth.orbits import orbital_elements
 
 
 #: Point-mass states (C8) at the head of the program's state vector (the attitude follows).
