@@ -22,13 +22,16 @@ import dataclasses
 import math
 from typing import Any
 
+import numpy as np
+
 
 from .constants import EARTH_MU_M3_S2, EARTH_RADIUS_M, EARTH_ROTATION_RATE_RAD_S
 from ..config.params import Config, param
 from ..numerics.ops import ops_for
 
 __all__ = [
-    'dcm_EI', 'dcm_IE', 'dcm_NE', 'DEFAULT_EARTH', 'Earth', 'earth_rate_E', 'ecef_to_geodetic',
+    'cross3', 'dcm_EI', 'dcm_IE', 'dcm_NE', 'DEFAULT_EARTH', 'Earth', 'earth_rate_E',
+    'ecef_to_geodetic',
     'ecef_to_spherical', 'geodetic_to_ecef', 'matmul', 'norm3', 'omega_NI_N',
     'position_ecef_to_eci', 'position_eci_to_ecef', 'rot1', 'rot2', 'rot3',
     'spherical_to_ecef', 'velocity_ecef_to_eci', 'velocity_eci_to_ecef',
@@ -93,6 +96,12 @@ def norm3(v: Any) -> Any:
     """Return the Euclidean norm of a 3-vector. Numeric or symbolic."""
     xp = ops_for(v)
     return xp.sqrt(xp.dot(v, v))
+
+
+def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross product of two numpy 3-vectors (numpy.cross costs ten times more for one pair)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
 
 
 def matmul(a: Any, b: Any) -> Any:
