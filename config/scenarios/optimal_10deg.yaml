@@ -16,5 +16,6 @@ planner:
   delta_i_deg: 10.0
 inverse:
   step_s: 0.1
-  thrust_mode: continuous
+  controls:
+    thrust_mode: continuous
   window_dynamic_pressure_Pa: 100.0

@@ -32,7 +32,7 @@ from typing import Any, ClassVar, TypeVar
 import yaml
 
 __all__ = ['Config', 'ConfigError', 'Param', 'load_yaml', 'param', 'parse_assignments',
-           'parse_yaml']
+           'parse_yaml', 'same_as']
 
 C = TypeVar('C', bound='Config')
 
@@ -144,6 +144,23 @@ def param(default: Any, *, unit: str, description: str, minimum: float | None = 
         frozen = tuple(float(v) for v in default)
         return dataclasses.field(default_factory=lambda: frozen, metadata=meta)
     return dataclasses.field(default=default, metadata=meta)
+
+
+def same_as(section: type, name: str) -> Any:
+    """
+    Declare a field as the same value as field ``name`` of ``section`` (another :class:`Config`).
+
+    The default, unit, range and description are those of the one declaration, so a value that
+    two sections both need (an optimal scenario's inverse step and an inverse problem's) is
+    declared once and can never disagree.
+    """
+    fields = {f.name: f for f in dataclasses.fields(section)}
+    if name not in fields or 'param' not in fields[name].metadata:
+        raise TypeError(f'{section.__name__} declares no value {name!r}')
+    field = fields[name]
+    if field.default_factory is not dataclasses.MISSING:
+        return dataclasses.field(default_factory=field.default_factory, metadata=field.metadata)
+    return dataclasses.field(default=field.default, metadata=field.metadata)
 
 
 class Config:

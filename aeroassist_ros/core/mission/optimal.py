@@ -24,7 +24,7 @@ every planner profile (``plan/time_s``, ``plan/altitude_m``, ``plan/angle_of_att
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 import dataclasses
 import math
 import time
@@ -36,11 +36,12 @@ from .histories import from_inverse_run
 from .model import build_model, surface_limits
 from .scenarios import ScenarioHeader
 from .summary import final_orbit, summarize
-from ..config.params import Config, ConfigError, param
+from ..config.params import Config, ConfigError, param, same_as
 from ..earth.frames import DEFAULT_EARTH, Earth
-from ..inverse.config import AttitudeGains, CostConfig, InverseConfig
+from ..inverse.config import AttitudeGains, ControlSelection, CostConfig, InverseConfig
 from ..inverse.run import run_inverse
-from ..planner.problems.plane_change import PlaneChangeConfig, PlaneChangePlanner
+from ..planner.problems.plane_change import (load_plane_change_config, PlaneChangeConfig,
+                                             PlaneChangePlanner)
 
 __all__ = ['OptimalInverseSettings', 'OptimalScenario', 'inverse_config_for_plan',
            'pass_summary', 'plan_profiles', 'run_optimal_scenario', 'window_of']
@@ -52,14 +53,18 @@ _PROFILE_OUTPUTS = {'angle_of_attack_rad': 'angle_of_attack', 'bank_angle_rad': 
 
 @dataclasses.dataclass(frozen=True)
 class OptimalInverseSettings(Config):
-    """How the optimal trajectory is inverse-simulated."""
+    """
+    How the optimal trajectory is inverse-simulated.
 
-    step_s: float = param(0.1, unit='s', minimum=1e-3, maximum=10.0,
-                          description='Inverse-simulation step')
-    integration_substeps: int = param(4, unit='1', minimum=1, maximum=1000,
-                                      description='Runge-Kutta 4 substeps per step')
-    thrust_mode: str = param('continuous', unit='', choices=('continuous', 'pulses'),
-                             description='Thrust as a level delta_T or on-off pulses at nu_T')
+    The keys it shares with an inverse problem (``step_s``, ``integration_substeps``,
+    ``controls``, ``cost``, ``attitude``, ``compile``) are the inverse problem's own
+    declarations (:class:`~aeroassist_ros.core.inverse.config.InverseConfig`), under the same
+    names; the outputs and the initial state come from the plan.
+    """
+
+    step_s: float = same_as(InverseConfig, 'step_s')
+    integration_substeps: int = same_as(InverseConfig, 'integration_substeps')
+    controls: ControlSelection = dataclasses.field(default_factory=ControlSelection)
     window_dynamic_pressure_Pa: float = param(
         100.0, unit='Pa', minimum=0.1,
         description='The pass is inverse-simulated where the planned dynamic pressure exceeds '
@@ -71,8 +76,7 @@ class OptimalInverseSettings(Config):
         description='Error-dynamics bandwidth of the speed output V_opt')
     attitude: AttitudeGains = dataclasses.field(default_factory=AttitudeGains)
     cost: CostConfig = dataclasses.field(default_factory=CostConfig)
-    compile: bool = param(True, unit='',  # noqa: A003 (the configuration key users set)
-                          description='Compile the per-step functions to C (cached on disk)')
+    compile: bool = same_as(InverseConfig, 'compile')  # noqa: A003 (the key users set)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -84,6 +88,32 @@ class OptimalScenario(ScenarioHeader):
     kind: str = param('optimal', unit='', choices=('optimal',), description='Scenario kind')
     planner: PlaneChangeConfig = dataclasses.field(default_factory=PlaneChangeConfig)
     inverse: OptimalInverseSettings = dataclasses.field(default_factory=OptimalInverseSettings)
+
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, Any] | None, source: str = '',
+                     _path: str = '') -> OptimalScenario:
+        """
+        Build from a scenario mapping, its ``planner`` section over the planner settings file.
+
+        The planner's settings come from one place, ``config/planner/plane_change.yaml``
+        (:func:`~aeroassist_ros.core.planner.problems.plane_change.load_plane_change_config`,
+        also read by ``aeroassist plan``); the scenario's ``planner:`` keys override them.
+        """
+        data = dict(mapping or {})
+        base = load_plane_change_config().to_mapping()
+        data['planner'] = _merged(base, data.get('planner') or {})
+        return super().from_mapping(data, source, _path)
+
+
+def _merged(base: Mapping[str, Any], top: Mapping[str, Any]) -> dict[str, Any]:
+    """Nested mapping ``base`` with the values of ``top`` over it (sections merged key by key)."""
+    out = dict(base)
+    for key, value in top.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = _merged(out[key], value)
+        else:
+            out[key] = value
+    return out
 
 
 def window_of(profiles: dict[str, np.ndarray], threshold_Pa: float,
@@ -158,7 +188,7 @@ def inverse_config_for_plan(settings: OptimalInverseSettings, profiles: dict[str
     return InverseConfig.from_mapping({
         'duration_s': steps * settings.step_s, 'step_s': settings.step_s,
         'integration_substeps': settings.integration_substeps, 'initial': initial,
-        'outputs': outputs, 'controls': {'thrust_mode': settings.thrust_mode},
+        'outputs': outputs, 'controls': settings.controls.to_mapping(),
         'cost': settings.cost.to_mapping(), 'attitude': settings.attitude.to_mapping(),
         'compile': settings.compile}, source='optimal scenario')
 
