@@ -20,6 +20,7 @@ propulsion:
   max_pulse_frequency_Hz: 50.0  # 1 / pulse width: up to a continuous burn
 
 aerodynamics:
+  model: transition           # transition (Table 1 corrected for M, Kn) or table (Table 1 everywhere)
   reference_area_m2: 26.62    # Fig. 1
   overall_length_m: 8.62      # Fig. 1
   span_m: 4.23                # Fig. 1
