@@ -26,6 +26,10 @@ the values O(1) (Betts, *Practical Methods for Optimal Control*, 2nd ed., sectio
 
 The time origin is 0; the dynamics are autonomous (a time-dependent model can carry time as a
 state with derivative 1).
+
+Why one module: the declarations (variables, path and boundary constraints, initial guesses)
+and the problem that validates them and stacks them into the functions the transcriptions
+evaluate are one data structure; split, each half would be read only with the other open.
 """
 
 from __future__ import annotations
