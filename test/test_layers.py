@@ -42,7 +42,7 @@ LONG_MODULE_LINES = 600
 
 
 def package_sources(root: Path = ROOT) -> dict[str, str]:
-    """Source text of every module of the package, by dotted name (packages by their name)."""
+    """Return the source of every module of the package by dotted name (packages: .__init__)."""
     sources = {}
     for path in sorted(root.rglob('*.py')):
         parts = list(path.relative_to(root.parent).with_suffix('').parts)
@@ -63,7 +63,7 @@ def _module_name(key: str) -> tuple[str, list[str]]:
 
 
 def _type_checking_nodes(tree: ast.AST) -> set[int]:
-    """ids of the import nodes inside ``if TYPE_CHECKING:`` blocks."""
+    """Return the ids of the import nodes inside ``if TYPE_CHECKING:`` blocks."""
     skipped: set[int] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.If) and 'TYPE_CHECKING' in ast.unparse(node.test):
@@ -105,7 +105,7 @@ def imports_of(sources: Mapping[str, str]) -> dict[str, list[tuple[str, str]]]:
 
 
 def import_graph(sources: Mapping[str, str]) -> dict[str, set[str]]:
-    """The package's own import graph: module -> the package's modules it imports."""
+    """Return the package's own import graph: module -> the package's modules it imports."""
     names = {_module_name(k)[0] for k in sources}
     graph: dict[str, set[str]] = {}
     for module, found in imports_of(sources).items():
@@ -120,7 +120,7 @@ def import_graph(sources: Mapping[str, str]) -> dict[str, set[str]]:
 
 
 def circles(graph: Mapping[str, set[str]]) -> list[list[str]]:
-    """Strongly connected components of more than one module (Tarjan), each sorted."""
+    """Return the strongly connected components of more than one module (Tarjan), sorted."""
     index: dict[str, int] = {}
     low: dict[str, int] = {}
     stack: list[str] = []
@@ -162,7 +162,7 @@ def _layer(module: str) -> str:
 
 
 def layer_violations(sources: Mapping[str, str]) -> list[str]:
-    """Imports that break the layer rules (module docstring), as readable lines."""
+    """List the imports that break the layer rules (module docstring), as readable lines."""
     problems = []
     for module, found in imports_of(sources).items():
         layer = _layer(module)
@@ -180,7 +180,7 @@ def layer_violations(sources: Mapping[str, str]) -> list[str]:
 
 
 def private_imports(sources: Mapping[str, str]) -> list[str]:
-    """Private names imported from another module of the package."""
+    """List the private names imported from another module of the package."""
     problems = []
     for module, found in imports_of(sources).items():
         for target, name in found:
@@ -191,7 +191,7 @@ def private_imports(sources: Mapping[str, str]) -> list[str]:
 
 
 def long_modules(sources: Mapping[str, str], limit: int = LONG_MODULE_LINES) -> list[str]:
-    """Modules over ``limit`` lines whose docstring does not say why they are one module."""
+    """List the modules over ``limit`` lines whose docstring does not say why (see above)."""
     problems = []
     for key, text in sources.items():
         lines = len(text.splitlines())
