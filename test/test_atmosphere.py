@@ -21,6 +21,7 @@ from aeroassist_ros.core.config.params import ConfigError
 from aeroassist_ros.core.models.atmosphere import (atmosphere_function, AtmosphereConfig,
                                                    BETTS_SHUTTLE_DENSITY_KG_M3,
                                                    build_atmosphere, ExponentialAtmosphere,
+                                                   ScaledAtmosphere,
                                                    us76_table, US76Atmosphere, US76Config)
 from aeroassist_ros.core.models.atmosphere import us76 as us76_module
 from aeroassist_ros.core.models.interfaces import AtmosphereModel, AtmosphereProperties
@@ -519,3 +520,42 @@ def test_coarser_table_still_meets_the_design_checkpoints() -> None:
     model = US76Atmosphere(US76Config(table_step_m=5000.0))
     rho = model.properties(np.array([80.0, 120.0, 180.0]) * KM).density_kg_m3
     np.testing.assert_allclose(rho, [1.8458e-5, 2.222e-8, 5.194e-10], rtol=1e-3)
+
+
+def test_scaled_atmosphere_scales_density_and_keeps_the_gas() -> None:
+    """Density and pressure times k, mean free path over k, temperature and sound speed kept."""
+    base = build_atmosphere()
+    scaled = build_atmosphere(AtmosphereConfig(density_scale=1.1))
+    assert isinstance(scaled, ScaledAtmosphere) and isinstance(scaled.base, US76Atmosphere)
+    h = np.array([60e3, 80e3, 95e3, 150e3])
+    a, b = base.properties(h), scaled.properties(h)
+    np.testing.assert_allclose(b.density_kg_m3, 1.1 * a.density_kg_m3, rtol=1e-15)
+    np.testing.assert_allclose(b.pressure_Pa, 1.1 * a.pressure_Pa, rtol=1e-15)
+    np.testing.assert_allclose(b.mean_free_path_m, a.mean_free_path_m / 1.1, rtol=1e-15)
+    np.testing.assert_array_equal(b.temperature_K, a.temperature_K)
+    np.testing.assert_array_equal(b.speed_of_sound_m_s, a.speed_of_sound_m_s)
+    # Ideal gas still holds: p = rho R* T / M with the same molar mass (p / rho unchanged).
+    np.testing.assert_allclose(b.pressure_Pa / b.density_kg_m3,
+                               a.pressure_Pa / a.density_kg_m3, rtol=1e-14)
+    # The symbolic path (planner, compiled functions) gives the same numbers.
+    fn = atmosphere_function(scaled)
+    np.testing.assert_allclose(float(fn(80e3)[0]), float(b.density_kg_m3[1]), rtol=1e-12)
+    # Scale 1 is the model itself, not a wrapper.
+    assert isinstance(build_atmosphere(AtmosphereConfig(density_scale=1.0)), US76Atmosphere)
+    with pytest.raises(ValueError, match='density_scale'):
+        ScaledAtmosphere(base, 0.0)
+    with pytest.raises(ConfigError, match='density_scale'):
+        AtmosphereConfig(density_scale=-1.0)
+
+
+def test_a_scenario_flies_its_atmosphere() -> None:
+    """The scenario key ``atmosphere`` reaches the model a run flies (built in one place)."""
+    from aeroassist_ros.core.mission.model import build_model
+    from aeroassist_ros.core.mission.scenarios import load_scenario
+    nominal = load_scenario('case1')
+    denser = load_scenario('case1', ['atmosphere.density_scale=1.2'])
+    rho = [build_model(s.vehicle, s.atmosphere).atmosphere.properties(80e3).density_kg_m3
+           for s in (nominal, denser)]
+    assert rho[1] == pytest.approx(1.2 * rho[0], rel=1e-15)
+    exponential = load_scenario('case1', ['atmosphere.model=exponential'])
+    assert isinstance(exponential.atmosphere, ExponentialAtmosphere)

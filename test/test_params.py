@@ -4,7 +4,7 @@
 
 import dataclasses
 
-from aeroassist_ros.core.config.params import Config, ConfigError, param
+from aeroassist_ros.core.config.params import Config, ConfigError, param, same_as
 import pytest
 
 
@@ -99,3 +99,55 @@ def test_yaml_numbers_follow_yaml_1_2(tmp_path):
     path.write_text('craft:\n  mass_kg: 1e4\n  engine:\n    isp_s: 3.5E+2\n')
     craft = Craft.from_yaml(path, key='craft')
     assert craft.mass_kg == 1e4 and craft.engine.isp_s == 350.0
+
+
+def test_same_as_shares_one_declaration():
+    """A value two sections need is declared once: same default, unit, range and description."""
+    @dataclasses.dataclass(frozen=True)
+    class Settings(Config):
+        mode: str = same_as(Engine, 'mode')
+        hinge_m: tuple[float, ...] = same_as(Engine, 'hinge_m')
+
+    shared = {p.name: p for p in Settings.declarations()}
+    original = {p.name: p for p in Engine.declarations()}
+    for name in ('mode', 'hinge_m'):
+        assert dataclasses.replace(shared[name]) == original[name]
+    assert Settings().hinge_m == Engine().hinge_m
+    with pytest.raises(ConfigError, match='mode'):
+        Settings(mode='rocket')
+    with pytest.raises(TypeError, match='no value'):
+        same_as(Craft, 'engine')
+
+
+def test_optimal_and_inverse_scenarios_share_their_declarations(tmp_path, monkeypatch):
+    """
+    Optimal scenarios declare nothing twice.
+
+    Their inverse keys are the inverse problem's (one declaration each), and their planner
+    settings come from config/planner/plane_change.yaml, as for ``aeroassist plan``.
+    """
+    import shutil
+    from aeroassist_ros.core.config.resources import config_dir
+    from aeroassist_ros.core.inverse.config import InverseConfig
+    from aeroassist_ros.core.mission.optimal import OptimalInverseSettings
+    from aeroassist_ros.core.mission.scenarios import load_scenario
+    inverse = {p.name: p for p in InverseConfig.declarations()}
+    optimal = {p.name: p for p in OptimalInverseSettings.declarations()}
+    for name in ('step_s', 'integration_substeps', 'controls.thrust_mode', 'compile',
+                 'cost.aileron_weight_1_rad2'):
+        assert optimal[name] == inverse[name]
+    with pytest.raises(ConfigError, match='did you mean inverse.controls.thrust_mode'):
+        load_scenario('optimal_10deg', ['inverse.thrust_mode=pulses'])
+    # A changed planner file reaches the optimal scenario; the scenario's own keys win.
+    copy = tmp_path / 'config'
+    shutil.copytree(config_dir(), copy)
+    planner_file = copy / 'planner' / 'plane_change.yaml'
+    text = planner_file.read_text()
+    assert '  intervals: 15\n' in text
+    planner_file.write_text(text.replace('  intervals: 15\n', '  intervals: 12\n', 1))
+    monkeypatch.setenv('AEROASSIST_CONFIG_DIR', str(copy))
+    scenario = load_scenario('optimal_5deg')
+    assert scenario.config.planner.transcription.intervals == 12
+    assert scenario.config.planner.delta_i_deg == 5.0
+    scenario = load_scenario('optimal_5deg', ['planner.transcription.intervals=20'])
+    assert scenario.config.planner.transcription.intervals == 20

@@ -128,3 +128,21 @@ def test_limits_in_si():
     elevator = load_vehicle_config().control_surfaces.elevator
     assert elevator.deflection_limits_rad == pytest.approx((-math.radians(30),
                                                             math.radians(30)))
+
+
+def test_table_model_flies_table_1_at_every_condition():
+    """``aerodynamics.model: table``: Table 1's printed values at any Mach and Knudsen number."""
+    from aeroassist_ros.core.models.interfaces import ControlDeflections
+    transition = load_vehicle().aerodynamics
+    table = load_vehicle(overrides={'aerodynamics.model': 'table'}).aerodynamics
+    # Table 1, alpha = 25 deg, beta = 0 (C_X, C_Z as printed).
+    printed_cx, printed_cz = -0.048, -0.289
+    for mach, knudsen in ((21.0, 5.1071e-4), (30.0, 1e-5), (12.0, 0.5)):
+        c = table.coefficients(math.radians(25.0), 0.0, mach, knudsen, ControlDeflections())
+        assert c.C_X == pytest.approx(printed_cx, abs=1e-9)
+        assert c.C_Z == pytest.approx(printed_cz, abs=1e-9)
+    # The transition model departs from the table away from its condition, the table does not.
+    rarefied = transition.coefficients(math.radians(25.0), 0.0, 25.0, 0.1, ControlDeflections())
+    assert abs(rarefied.C_Z - printed_cz) > 1e-3
+    with pytest.raises(ConfigError, match='aerodynamics.model'):
+        load_vehicle(overrides={'aerodynamics.model': 'newtonian'})
