@@ -135,7 +135,7 @@ def _run(args: argparse.Namespace) -> int:
                                   namespace=args.namespace)
     if not args.no_report:
         from .analysis.report import report_for_run_dir
-        from .analysis.run_data import AnalysisError
+        from .analysis.series import AnalysisError
         try:
             with Progress(quiet=args.quiet) as progress:
                 progress.phase('writing the report and its figures')

@@ -18,9 +18,12 @@ import warnings
 
 from aeroassist_ros import cli
 from aeroassist_ros.analysis import figures as F
-from aeroassist_ros.analysis.report import (check_run, comparison_rows, paper_rows, ReportConfig,
-                                            write_report)
-from aeroassist_ros.analysis.run_data import AnalysisError, find_runs, RunData, Series
+from aeroassist_ros.analysis.checks import check_run, ReportConfig
+from aeroassist_ros.analysis.comparison import comparison_rows, paper_rows
+from aeroassist_ros.analysis.loading import find_runs
+from aeroassist_ros.analysis.report import write_report
+from aeroassist_ros.analysis.run_data import RunData
+from aeroassist_ros.analysis.series import AnalysisError, Series
 from aeroassist_ros.core.earth.constants import STANDARD_GRAVITY_M_S2
 from aeroassist_ros.core.mission.histories import read_histories
 from aeroassist_ros.core.mission.runner import run_scenario

@@ -10,8 +10,8 @@ Usage (from the repository root)::
 
 Runs ``case1``, ``case1_onoff``, ``case2``, ``case3_nominal``, ``case3_redundant`` (and the
 optimal scenarios ``optimal_5deg``, ``optimal_10deg`` when they are in ``config/scenarios``)
-with :func:`aeroassist_ros.core.mission.runner.run_scenario` into a work folder (a temporary one unless
-``--work`` is given), then writes the paper's figures (``fig2_case1``, ``fig3_case2``,
+with :func:`aeroassist_ros.core.mission.runner.run_scenario` into a work folder (a temporary
+one unless ``--work`` is given), then writes the paper's figures (``fig2_case1``, ``fig3_case2``,
 ``fig4_case3``, ``fig5a_optimal_5deg``, ``fig5b_optimal_10deg``) and, with ``--extras``, the
 heating and tracking figures. ``--sweep FILE`` adds ``sweep`` from a Δi sweep file (columns
 ``delta_i_deg``, ``aeroassisted_fraction``, ``propulsive_fraction``; CSV or JSON).
@@ -30,7 +30,8 @@ import tempfile
 
 from .figures import figure_sweep, figures_for_runs, read_sweep, save_figure
 from .report import build_report
-from .run_data import AnalysisError, RunData
+from .run_data import RunData
+from .series import AnalysisError
 
 __all__ = ['DEFAULT_SCENARIOS', 'OPTIONAL_SCENARIOS', 'main', 'make_gallery']
 

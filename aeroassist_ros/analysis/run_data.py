@@ -1,23 +1,13 @@
 # Copyright 2026 aeroassist_ros maintainers
 # SPDX-License-Identifier: Apache-2.0
 """
-Named, unit-tagged time series of one run, built on its histories dictionary.
+One run's data: scenario name, summary and histories, with unit-tagged accessors.
 
-A run is read once into a :class:`RunData`: its scenario name, its summary (``summary.json``)
-and its histories dictionary (the format of :mod:`aeroassist_ros.core.mission.histories`, the same
-for a core-only run and for a bag). Everything the figures and reports show is taken from it
-as a :class:`Series` (name, unit, times, values), SI as recorded; :meth:`Series.to` converts for
-display (deg, km, kN, W/cm^2).
-
-Where a run comes from (:meth:`RunData.load`):
-
-* a run directory of ``aeroassist run``: ``histories.npz`` + ``summary.json``, or a ``bag/``
-  folder + ``summary.json``;
-* a bag (rosbag2 directory with ``metadata.yaml``, or a ``.mcap`` file), converted by
-  :func:`aeroassist_ros.analysis.histories.histories_from_bag`;
-* a ``histories.npz`` file;
-* a plan directory of ``aeroassist plan`` (``summary.json`` + ``profiles.npz``): the planner's
-  profiles only, under ``plan/`` keys (below), with an empty step axis.
+A run is read once into a :class:`RunData` (:meth:`RunData.load`, through :mod:`.loading`):
+its scenario name, its summary (``summary.json``) and its histories dictionary (the format of
+:mod:`aeroassist_ros.core.mission.histories`, the same for a core-only run and for a bag).
+Everything the figures and reports show is taken from it as a :class:`~.series.Series` (name,
+unit, times, values), SI as recorded.
 
 Optimal plane changes add the planner's profiles on their own time axis (the paper's axis, t = 0
 at the deorbit impulse) under ``plan/`` keys: ``plan/t`` [s] and ``plan/<name>`` in SI with the
@@ -30,191 +20,32 @@ planner's own ``profiles.npz`` names (``plan/time_s``, ``plan/altitude_m``,
 Derived quantities (:meth:`RunData.delta_i`, :meth:`RunData.lift_to_drag`,
 :meth:`RunData.max_lift_to_drag`, :meth:`RunData.propellant_used`, :meth:`RunData.heat_rate`,
 :meth:`RunData.wall_temperature`) come from the histories when recorded there, else from the
-scenario's vehicle model along the recorded states.
+scenario's vehicle model and atmosphere along the recorded states (:mod:`.derived`).
+
+At about 640 lines this module is over the package's 600-line guide on purpose: it holds one
+class with one job, the access to one run's data (some 50 short accessors sharing one cache);
+reading runs is in :mod:`.loading`, the physics recomputed from the states in :mod:`.derived`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 import dataclasses
-import json
-import math
 import os
 from pathlib import Path
 from typing import Any
-import warnings
 
 import numpy as np
-import yaml
 
-from ..core.mission.histories import output_unit, read_histories, units_of
+from .derived import (freestream_temperature_K, lift_to_drag_from_motion,
+                      max_lift_to_drag_along, model_lift_to_drag, run_atmosphere)
+from .loading import find_runs, LoadedRun, read_bag, read_plan, read_run
+from .series import AnalysisError, Series
+from ..core.dynamics.rigid_body import RIGID_BODY_STATES
+from ..core.mission.histories import heating_along, output_unit, units_of
+from ..core.models.interfaces import AtmosphereModel, ControlDeflections
 
-__all__ = ['AnalysisError', 'DISPLAY', 'RunData', 'Series', 'convert', 'display_label',
-           'find_runs', 'load_runs']
-
-
-class AnalysisError(ValueError):
-    """A run cannot be read or does not hold what an analysis needs (the message says what)."""
-
-
-#: Linear unit conversions (from, to) -> factor; 'to' = factor * 'from'.
-_FACTORS: dict[tuple[str, str], float] = {
-    ('rad', 'deg'): 180.0 / math.pi,
-    ('rad/s', 'deg/s'): 180.0 / math.pi,
-    ('m', 'km'): 1e-3,
-    ('N', 'kN'): 1e-3,
-    ('W/m^2', 'W/cm^2'): 1e-4,
-    ('kg', 't'): 1e-3,
-    ('1', '%'): 100.0,
-    ('s', 'min'): 1.0 / 60.0,
-    ('Pa', 'kPa'): 1e-3,
-}
-
-
-def convert(values: Any, from_unit: str, to_unit: str) -> np.ndarray:
-    """
-    Convert values between two units of :data:`_FACTORS` (or return them for equal units).
-
-    Raises
-    ------
-    AnalysisError
-        For a pair of units without a known conversion.
-
-    """
-    array = np.asarray(values, dtype=float)
-    if from_unit == to_unit:
-        return array
-    if (from_unit, to_unit) in _FACTORS:
-        return array * _FACTORS[from_unit, to_unit]
-    if (to_unit, from_unit) in _FACTORS:
-        return array / _FACTORS[to_unit, from_unit]
-    raise AnalysisError(f'no conversion from {from_unit!r} to {to_unit!r}')
-
-
-#: Display symbol (matplotlib mathtext) and display unit of each quantity name.
-DISPLAY: dict[str, tuple[str, str]] = {
-    'speed': ('$V$', 'm/s'),
-    'altitude': ('$h$', 'km'),
-    'radius': ('$R$', 'km'),
-    'angle_of_attack': (r'$\alpha$', 'deg'),
-    'sideslip': (r'$\beta$', 'deg'),
-    'bank_angle': (r'$\sigma$', 'deg'),
-    'roll': (r'$\chi$', 'deg'),
-    'pitch': (r'$\theta$', 'deg'),
-    'yaw': (r'$\psi$', 'deg'),
-    'roll_rate': ('$p$', 'deg/s'),
-    'pitch_rate': ('$q$', 'deg/s'),
-    'yaw_rate': ('$r$', 'deg/s'),
-    'roll_rate_law': ('$p$', 'deg/s'),
-    'latitude': ('$N$', 'deg'),
-    'longitude': ('$E$', 'deg'),
-    'flight_path_angle': (r'$\gamma$', 'deg'),
-    'heading': (r'$\psi_v$', 'deg'),
-    'inclination_change': (r'$\Delta i$', 'deg'),
-    'inclination_change_relative': (r'$\Delta i_{rel}$', 'deg'),
-    'mass': ('$m$', 'kg'),
-    'propellant_used': ('$m_p$', 'kg'),
-    'thrust': ('$T$', 'kN'),
-    'throttle': (r'$\delta_T$', '1'),
-    'pulse_frequency': (r'$\nu_T$', 'Hz'),
-    'elevator': (r'$\delta_e$', 'deg'),
-    'aileron': (r'$\delta_a$', 'deg'),
-    'rudder': (r'$\delta_r$', 'deg'),
-    'heat_rate': (r'$\dot q$', 'W/cm^2'),
-    'wall_temperature': ('$T_w$', 'K'),
-    'lift_to_drag': ('$L/D$', '1'),
-    'max_lift_to_drag': (r'$(L/D)_{max}$', '1'),
-    'alpha_max_lift_to_drag': (r'$\alpha[(L/D)_{max}]$', 'deg'),
-    'dynamic_pressure': (r'$\bar q$', 'Pa'),
-    'mach': ('$M$', '1'),
-    'knudsen': ('$Kn$', '1'),
-    'cost': ('$J$', '1'),
-}
-
-
-def display_label(name: str, unit: str | None = None) -> str:
-    """Axis label ``symbol [unit]`` of a quantity (its display unit unless one is given)."""
-    symbol, default_unit = DISPLAY.get(name, (name.replace('_', ' '), ''))
-    unit = default_unit if unit is None else unit
-    shown = unit.replace('^2', '$^2$') if unit else ''
-    return f'{symbol} [{shown}]' if shown and shown != '1' else symbol
-
-
-@dataclasses.dataclass(frozen=True)
-class Series:
-    """
-    One named time series: ``values[k]`` at ``t[k]`` [s], in ``unit``.
-
-    Parameters
-    ----------
-    name
-        Quantity name (``speed``, ``elevator``, ``heat_rate`` ...; see :data:`DISPLAY`).
-    unit
-        Unit of ``values`` (SI as recorded, or a display unit after :meth:`to`).
-    t
-        Times [s], shape (n,).
-    values
-        Values, shape (n,) or (n, k).
-    key
-        The histories key it was read from ('' for a derived series).
-
-    """
-
-    name: str
-    unit: str
-    t: np.ndarray
-    values: np.ndarray
-    key: str = ''
-
-    def __post_init__(self) -> None:
-        t = np.asarray(self.t, dtype=float)
-        values = np.asarray(self.values, dtype=float)
-        if t.ndim != 1 or values.ndim < 1 or values.shape[0] != t.shape[0]:
-            raise AnalysisError(f'series {self.name!r}: {values.shape[0] if values.ndim else 0} '
-                                f'values for {t.shape[0] if t.ndim else 0} times')
-        object.__setattr__(self, 't', t)
-        object.__setattr__(self, 'values', values)
-
-    def __len__(self) -> int:
-        return int(self.t.shape[0])
-
-    def to(self, unit: str) -> Series:
-        """Return the same series in another unit (:func:`convert`)."""
-        return dataclasses.replace(self, unit=unit, values=convert(self.values, self.unit, unit))
-
-    def display(self) -> Series:
-        """Return the series in its display unit (:data:`DISPLAY`; unchanged if not listed)."""
-        unit = DISPLAY.get(self.name, ('', self.unit))[1]
-        try:
-            return self.to(unit)
-        except AnalysisError:
-            return self
-
-    @property
-    def label(self) -> str:
-        """Axis label in the series' own unit."""
-        return display_label(self.name, self.unit)
-
-    def at(self, t: Any) -> np.ndarray:
-        """Values linearly interpolated at times ``t`` (held constant outside the series)."""
-        if len(self) == 0:
-            raise AnalysisError(f'series {self.name!r} is empty')
-        return np.interp(np.asarray(t, dtype=float), self.t, self.values)
-
-    def window(self, start_s: float, end_s: float) -> Series:
-        """Return the samples with ``start_s <= t <= end_s``."""
-        mask = (self.t >= start_s) & (self.t <= end_s)
-        return dataclasses.replace(self, t=self.t[mask], values=self.values[mask])
-
-    def finite(self) -> Series:
-        """Return the samples with finite values (drops NaN gaps: (L/D)max in the coasts)."""
-        mask = np.all(np.isfinite(self.values.reshape(len(self), -1)), axis=1)
-        return dataclasses.replace(self, t=self.t[mask], values=self.values[mask])
-
-    def max_abs(self) -> float:
-        """Largest |value| (0 for an empty series)."""
-        return float(np.max(np.abs(self.values))) if len(self) else 0.0
-
+__all__ = ['RunData', 'load_runs']
 
 #: Unit of a planner profile name suffix (the planner's ``profiles.npz`` names).
 _SUFFIX_UNITS = (('_W_cm2', 'W/cm^2'), ('_m_s', 'm/s'), ('_rad', 'rad'), ('_kg', 'kg'),
@@ -222,7 +53,7 @@ _SUFFIX_UNITS = (('_W_cm2', 'W/cm^2'), ('_m_s', 'm/s'), ('_rad', 'rad'), ('_kg',
 _PLAN_SI = {'heat_rate': 'W/m^2', 'wall_temperature': 'K', 'lift_to_drag': '1',
             'max_lift_to_drag': '1', 'alpha_max_lift_to_drag': 'rad', 'phase': '1',
             'thrust': 'N', 't': 's'}
-#: Tolerances of the tracking checks are in :mod:`.report`; names of the imposed outputs.
+#: Units of the thrust controls (the other controls are deflections [rad]).
 _CONTROL_UNITS = {'thrust': 'N', 'throttle': '1', 'pulse_frequency': 'Hz'}
 
 
@@ -284,7 +115,7 @@ class RunData:
         return (f'RunData(scenario={self.scenario!r}, steps={len(self.t)}, '
                 f'source={str(self.source) if self.source else None!r})')
 
-    # -- loading ------------------------------------------------------------------------------
+    # -- reading ------------------------------------------------------------------------------
 
     @classmethod
     def load(cls, path: str | os.PathLike[str], prefer: str = 'histories') -> RunData:
@@ -294,7 +125,7 @@ class RunData:
         Parameters
         ----------
         path
-            See the module docstring.
+            See :mod:`.loading`.
         prefer
             ``histories`` or ``bag``: what to read when a run directory holds both.
 
@@ -304,118 +135,33 @@ class RunData:
             Nothing readable at ``path`` (the message lists what was looked for).
 
         """
-        path = Path(path)
-        if not path.exists():
-            raise AnalysisError(f'{path}: no such file or directory')
-        if path.is_file():
-            if path.suffix == '.npz':
-                return cls._from_npz(path, _read_summary(path.parent))
-            if path.suffix == '.mcap':
-                return cls.from_bag(path)
-            if path.name == 'summary.json':
-                return cls.load(path.parent, prefer)
-            raise AnalysisError(f'{path}: not a run (expected a histories.npz, a .mcap bag or a '
-                                'run directory)')
-        kind = _run_kind(path)
-        if kind is None:
-            raise AnalysisError(_nothing_found(path))
-        summary = _read_summary(path)
-        if kind == 'plan':
-            return cls.from_plan(path / 'profiles.npz', summary, source=path)
-        if kind == 'run' and (path / 'histories.npz').is_file() and not (
-                prefer == 'bag' and _is_bag(path / 'bag')):
-            run = cls._from_npz(path / 'histories.npz', summary, source=path)
-        elif kind == 'run':
-            run = cls.from_bag(path / 'bag', summary, source=path)
-        else:  # a bare bag; inside a graph run's folder its parameters are beside it
-            run = cls.from_bag(path, summary)
-            path = path.parent
-        graph_overrides = _graph_overrides(path)
-        if graph_overrides is not None and not run.overrides_known:
-            run.overrides, run.overrides_known = graph_overrides, True
-            run._cache.clear()
-            if run.summary.get('mode') == 'bag' and summary is None:  # computed here: redo
-                run.summary = run._summary_from_histories(run.summary.get('saturated_steps')
-                                                          or {})
-        return run
-
-    @classmethod
-    def _from_npz(cls, file: Path, summary: dict[str, Any] | None,
-                  source: Path | None = None) -> RunData:
-        try:
-            histories = read_histories(file)
-        except (OSError, ValueError) as error:
-            raise AnalysisError(f'{file}: cannot read the histories ({error})') from None
-        return cls(histories, summary, source=source or file)
+        return cls.from_loaded(read_run(path, prefer))
 
     @classmethod
     def from_plan(cls, profiles: str | os.PathLike[str], summary: Mapping[str, Any] | None = None,
                   source: str | os.PathLike[str] | None = None) -> RunData:
-        """
-        Read a planner result alone: its ``profiles.npz`` as ``plan/<name>`` keys, no steps.
-
-        The scenario name is the summary's; a plan of ``aeroassist plan`` names none, so it is
-        called ``optimal_<X>deg`` after its target Δi (the optimal scenarios' names).
-        """
-        file = Path(profiles)
-        try:
-            with np.load(file, allow_pickle=False) as data:
-                histories = {f'plan/{k}': np.asarray(data[k]) for k in data.files}
-        except (OSError, ValueError) as error:
-            raise AnalysisError(f'{file}: cannot read the planner profiles ({error})') from None
-        histories['t'] = np.zeros(0)
-        merged = dict(summary or {})
-        scenario = str(merged.get('scenario', ''))
-        target = merged.get('delta_i_target_deg')
-        if (not scenario or scenario.startswith('optimal_plane_change')) and target is not None:
-            scenario = f'optimal_{float(target):g}deg'
-        merged.setdefault('kind', 'optimal')
-        return cls(histories, merged, scenario=scenario, source=source or file)
+        """Read a planner result alone (:func:`~.loading.read_plan`): ``plan/*``, no steps."""
+        return cls.from_loaded(read_plan(profiles, summary, source))
 
     @classmethod
     def from_bag(cls, path: str | os.PathLike[str], summary: Mapping[str, Any] | None = None,
                  source: str | os.PathLike[str] | None = None) -> RunData:
         """
-        Read a bag of the node graph (:func:`aeroassist_ros.analysis.histories.read_graph_bag`).
+        Read a bag of the node graph (:func:`~.loading.read_bag`).
 
-        The scenario name is the summary's, else the bag metadata's ``custom_data`` entry
-        ``scenario`` (written by ``aeroassist run``). Without a ``summary.json`` beside the bag
-        the summary is computed from the histories (:func:`aeroassist_ros.core.mission.summary.
-        summarize`). A bag whose writer did not close it (killed, or cut short) is read up to
-        its last complete chunk, with a warning, also kept in :attr:`read_warnings`.
-
-        Raises
-        ------
-        AnalysisError
-            An unreadable file, or a bag without the graph's topics (the message says which).
-
+        Without a summary the run's summary is computed from the histories
+        (:func:`aeroassist_ros.core.mission.summary.summarize`).
         """
-        try:
-            from .histories import read_graph_bag
-        except ImportError as error:
-            raise AnalysisError(f'{path}: reading bags needs aeroassist_ros.analysis.histories '
-                                f'({error})') from None
-        notes: list[str] = []
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter('always')
-            try:
-                bag = read_graph_bag(path)
-                custom = _bag_custom_data(path)
-            except (OSError, KeyError, ValueError, EOFError) as error:
-                raise AnalysisError(f'{path}: not readable as a bag of the node graph '
-                                    f'({error})') from None
-        notes += [str(w.message) for w in caught]
-        if not bag.complete:
-            notes.append(f'bag {path} was not closed by its writer (cut short or still being '
-                         f'written): read the {len(bag.histories["t"])} steps recorded before '
-                         'the cut')
-            warnings.warn(notes[-1], stacklevel=2)
-        merged = dict(summary or {})
-        scenario = str(merged.get('scenario') or custom.get('scenario', ''))
-        run = cls(bag.histories, merged, scenario=scenario, source=source or path,
-                  read_warnings=notes)
-        if not merged and len(run.t):
-            run.summary = run._summary_from_histories(bag.saturation)
+        return cls.from_loaded(read_bag(path, summary, source))
+
+    @classmethod
+    def from_loaded(cls, loaded: LoadedRun) -> RunData:
+        """Build the run of what :mod:`.loading` read (its summary computed when missing)."""
+        run = cls(loaded.histories, loaded.summary, scenario=loaded.scenario,
+                  source=loaded.source, overrides=loaded.overrides,
+                  read_warnings=loaded.read_warnings)
+        if loaded.summary_missing and len(run.t):
+            run.summary = run._summary_from_histories(loaded.saturation)
         return run
 
     def _summary_from_histories(self, saturation: Mapping[str, int]) -> dict[str, Any]:
@@ -665,6 +411,13 @@ class RunData:
         name = self.scenario or (self.source.name if self.source else 'run')
         return name
 
+    @property
+    def atmosphere(self) -> AtmosphereModel:
+        """Atmosphere model of the run (:func:`~.derived.run_atmosphere` of its scenario)."""
+        if 'atmosphere' not in self._cache:
+            self._cache['atmosphere'] = run_atmosphere(self.scenario_config())
+        return self._cache['atmosphere']
+
     # -- derived quantities -------------------------------------------------------------------
 
     def delta_i(self, relative: bool = False) -> Series:
@@ -705,8 +458,8 @@ class RunData:
         after the circularization impulse.
         """
         final = self.histories.get('final_state')
-        if final is not None and final.shape == (14,):
-            return float(final[13])
+        if final is not None and final.shape == (len(RIGID_BODY_STATES),):
+            return float(final[RIGID_BODY_STATES.index('mass')])
         if self.has('state/mass'):
             return float(self.state('mass').values[-1])
         if self.has_plan_profile('mass'):
@@ -723,10 +476,8 @@ class RunData:
 
     def _heating(self) -> tuple[np.ndarray, np.ndarray]:
         if 'heating' not in self._cache:
-            from ..core.models.atmosphere import US76Atmosphere
-            from ..core.mission.histories import heating_along
             self._cache['heating'] = heating_along(
-                self.vehicle, US76Atmosphere(), self.state('altitude').values,
+                self.vehicle, self.atmosphere, self.state('altitude').values,
                 self.state('speed').values)
         return self._cache['heating']
 
@@ -766,11 +517,6 @@ class RunData:
                 'heat_rate_at_wall_temperature_limit_W_cm2':
                     heating.heat_rate_at_temperature_limit_W_m2 / 1e4}
 
-    def _freestream_temperature(self) -> np.ndarray:
-        from ..core.models.atmosphere import US76Atmosphere
-        return np.asarray(US76Atmosphere().properties(self.state('altitude').values
-                                                      ).temperature_K, dtype=float)
-
     def lift_to_drag(self, source: str = 'auto') -> Series:
         """
         Aerodynamic efficiency L/D along the run (the paper's Fig. 5 "efficiency").
@@ -779,11 +525,12 @@ class RunData:
         ----------
         source
             ``model``: the vehicle's aerodynamic model (with the control deflections) at the
-            recorded alpha, beta, Mach, Knudsen and US76 free-stream temperature; ``forces``:
-            the aerodynamic force recovered from the recorded translational motion
-            (:meth:`_lift_to_drag_from_forces`), an independent check of the model;
-            ``auto``: recorded ``derived/lift_to_drag`` or ``state/lift_to_drag``, else
-            ``model``, else the planner profile.
+            recorded alpha, beta, Mach, Knudsen and the run's free-stream temperature
+            (:func:`~.derived.model_lift_to_drag`); ``forces``: the aerodynamic force recovered
+            from the recorded translational motion (:func:`~.derived.lift_to_drag_from_motion`,
+            values at the step midpoints), an independent check of the model; ``auto``:
+            recorded ``derived/lift_to_drag`` or ``state/lift_to_drag``, else ``model``, else
+            the planner profile.
 
         Raises
         ------
@@ -803,31 +550,22 @@ class RunData:
         if source == 'forces':
             return self._lift_to_drag_from_forces()
         if 'ld_model' not in self._cache:
-            from ..core.models.interfaces import ControlDeflections
             surfaces = [self.control(n).values if self.has(f'control/{n}') else 0.0
                         for n in ('elevator', 'aileron', 'rudder')]
-            aero = self.vehicle.aerodynamics
-            values = aero.lift_to_drag(
-                self.state('angle_of_attack').values, np.maximum(self.state('mach').values, 1.0),
-                self.state('knudsen').values, self._freestream_temperature(),
+            self._cache['ld_model'] = model_lift_to_drag(
+                self.vehicle.aerodynamics, self.state('angle_of_attack').values,
+                self.state('mach').values, self.state('knudsen').values,
+                freestream_temperature_K(self.atmosphere, self.state('altitude').values),
                 self.state('sideslip').values, ControlDeflections(*surfaces))
-            self._cache['ld_model'] = np.asarray(values, dtype=float)
         return Series('lift_to_drag', '1', self.t, self._cache['ld_model'])
 
     def _lift_to_drag_from_forces(self) -> Series:
         """
-        L/D from the recorded motion: the specific force minus gravity and thrust.
+        L/D from the recorded rigid-body states ``state/x`` (and ``final_state``).
 
-        Over each step [t_k, t_k+1] the mean ECEF acceleration (v_k+1 - v_k) / dt, plus
-        gravity (mu r / |r|^3), Coriolis and centrifugal terms at the midpoint, minus the
-        thrust (along body x, the step's mean, plus the step's pulse impulse excess when
-        recorded as ``state/impulse_excess``), is the aerodynamic specific force f_a. Drag is
-        -f_a along the Earth-relative (air-relative) velocity, lift its component along the
-        projection of -z_B normal to the velocity (Stevens & Lewis, wind axes). Values at the
-        step midpoints. On-off thrust without the impulse excess cannot be separated from the
-        aerodynamic force at the step scale: an AnalysisError says so.
+        On-off thrust without the pulse impulse excess cannot be separated from the aerodynamic
+        force at the step scale: an AnalysisError says so.
         """
-        from ..core.earth.frames import DEFAULT_EARTH, dcm_from_quaternion
         if not self.has('state/x'):
             raise AnalysisError(f'run {self.scenario}: L/D from forces needs the internal '
                                 'state history state/x')
@@ -835,45 +573,19 @@ class RunData:
             raise AnalysisError(f'run {self.scenario}: on-off thrust: L/D from forces needs the '
                                 'pulse impulse excess (state/impulse_excess, recorded in bags); '
                                 "use source='model'")
-        x = np.asarray(self.histories['state/x'], dtype=float)
+        states = np.asarray(self.histories['state/x'], dtype=float)
         t = self.t
         final = self.histories.get('final_state')
-        if final is not None and final.shape == (14,) and 'final_time' in self.histories:
-            x = np.vstack([x, final])
+        if final is not None and final.shape == (len(RIGID_BODY_STATES),) and \
+                'final_time' in self.histories:
+            states = np.vstack([states, final])
             t = np.append(t, float(self.histories['final_time']))
-        if x.shape[0] < 2:
+        if states.shape[0] < 2:
             raise AnalysisError(f'run {self.scenario}: L/D from forces needs two states')
-        dt = np.diff(t)[:, None]
-        r_mid = 0.5 * (x[1:, 0:3] + x[:-1, 0:3])
-        v_mid = 0.5 * (x[1:, 3:6] + x[:-1, 3:6])
-        accel = (x[1:, 3:6] - x[:-1, 3:6]) / dt
-        earth = DEFAULT_EARTH
-        w = np.array([0.0, 0.0, earth.rotation_rate_rad_s])
-        radius = np.linalg.norm(r_mid, axis=1)[:, None]
-        specific = (accel + earth.mu_m3_s2 * r_mid / radius ** 3 + 2.0 * np.cross(w, v_mid)
-                    + np.cross(w, np.cross(w, r_mid)))
-        steps = x.shape[0] - 1
-        thrust = self.control('thrust').values[:steps] if self.has('control/thrust') else \
-            np.zeros(steps)
-        if self.has('state/impulse_excess'):
-            excess = self.state('impulse_excess').values
-            extra = np.diff(excess)[:steps] / dt[:len(np.diff(excess)), 0] if excess.size > 1 \
-                else np.zeros(0)
-            thrust = thrust + np.pad(extra, (0, steps - extra.size))
-        mass = 0.5 * (x[1:, 13] + x[:-1, 13])
-        dcm_0 = np.stack([np.asarray(dcm_from_quaternion(q), dtype=float) for q in x[:-1, 6:10]])
-        dcm_1 = np.stack([np.asarray(dcm_from_quaternion(q), dtype=float) for q in x[1:, 6:10]])
-        dcm = 0.5 * (dcm_0 + dcm_1)
-        body_x, body_z = dcm[:, 0, :], dcm[:, 2, :]
-        aero = specific - (thrust / mass)[:, None] * body_x
-        v_hat = v_mid / np.linalg.norm(v_mid, axis=1)[:, None]
-        drag = -np.sum(aero * v_hat, axis=1)
-        lift_dir = -(body_z - np.sum(body_z * v_hat, axis=1)[:, None] * v_hat)
-        lift_dir /= np.linalg.norm(lift_dir, axis=1)[:, None]
-        lift = np.sum(aero * lift_dir, axis=1)
-        with np.errstate(divide='ignore', invalid='ignore'):
-            ratio = lift / drag
-        return Series('lift_to_drag', '1', 0.5 * (t[1:] + t[:-1]), ratio, key='state/x')
+        t_mid, ratio = lift_to_drag_from_motion(
+            t, states, self.control('thrust').values if self.has('control/thrust') else None,
+            self.state('impulse_excess').values if self.has('state/impulse_excess') else None)
+        return Series('lift_to_drag', '1', t_mid, ratio, key='state/x')
 
     def max_lift_to_drag(self, samples: int = 200) -> tuple[Series, Series]:
         """
@@ -881,24 +593,19 @@ class RunData:
 
         The planner's profiles when present (``plan/max_lift_to_drag``,
         ``plan/alpha_max_lift_to_drag``), else the vehicle's model at the recorded Mach,
-        Knudsen and free-stream temperature, evaluated at ``samples`` evenly spaced steps and
-        interpolated linearly (both vary slowly: the paper notes they hardly change in the
-        synergistic phase).
+        Knudsen and free-stream temperature at ``samples`` steps, interpolated
+        (:func:`~.derived.max_lift_to_drag_along`).
         """
         if not self.has('state/mach') and self.has_plan_profile('max_lift_to_drag'):
             return (self.plan('max_lift_to_drag'), self.plan('alpha_max_lift_to_drag'))
         if 'ld_max' not in self._cache:
-            n = len(self.t)
-            if n == 0:
+            if len(self.t) == 0:
                 raise AnalysisError(f'run {self.scenario}: no samples')
-            index = np.unique(np.linspace(0, n - 1, min(samples, n)).round().astype(int))
-            mach = np.maximum(self.state('mach').values[index], 1.0)
-            knudsen = self.state('knudsen').values[index]
-            temperature = self._freestream_temperature()[index]
-            value, alpha = self.vehicle.aerodynamics.max_lift_to_drag(mach, knudsen, temperature)
-            tk = self.t[index]
-            self._cache['ld_max'] = (np.interp(self.t, tk, np.asarray(value, dtype=float)),
-                                     np.interp(self.t, tk, np.asarray(alpha, dtype=float)))
+            self._cache['ld_max'] = max_lift_to_drag_along(
+                self.vehicle.aerodynamics, self.t, self.state('mach').values,
+                self.state('knudsen').values,
+                freestream_temperature_K(self.atmosphere, self.state('altitude').values),
+                samples)
         value, alpha = self._cache['ld_max']
         return (Series('max_lift_to_drag', '1', self.t, value),
                 Series('alpha_max_lift_to_drag', 'rad', self.t, alpha))
@@ -935,102 +642,8 @@ class RunData:
         return frame
 
 
-# -- finding runs ---------------------------------------------------------------------------
-
-
-def _is_bag(path: Path) -> bool:
-    return path.is_dir() and ((path / 'metadata.yaml').is_file() or any(path.glob('*.mcap')))
-
-
-def _run_kind(path: Path) -> str | None:
-    """``run`` (run directory), ``bag`` (bag directory), ``plan`` (plan directory) or None."""
-    if (path / 'histories.npz').is_file() or (
-            (path / 'summary.json').is_file() and _is_bag(path / 'bag')):
-        return 'run'
-    if _is_bag(path / 'bag'):
-        return 'run'
-    if _is_bag(path):
-        return 'bag'
-    if (path / 'profiles.npz').is_file():
-        return 'plan'
-    return None
-
-
-def _nothing_found(path: Path) -> str:
-    state = 'is empty' if not any(path.iterdir()) else 'holds no run'
-    return (f'{path} {state}: expected a run directory (histories.npz and summary.json, or a '
-            'bag/ folder), a bag directory (metadata.yaml and a .mcap file), a .mcap file, a '
-            'plan directory (profiles.npz), or a folder of those')
-
-
-def _read_summary(directory: Path) -> dict[str, Any] | None:
-    file = directory / 'summary.json'
-    if not file.is_file():
-        return None
-    try:
-        data = json.loads(file.read_text(encoding='utf-8'))
-    except (OSError, ValueError) as error:
-        raise AnalysisError(f'{file}: not readable JSON ({error})') from None
-    if not isinstance(data, dict):
-        raise AnalysisError(f'{file}: a summary must be a JSON object')
-    return data
-
-
-def _graph_overrides(run_dir: Path) -> list[str] | None:
-    """Return the scenario overrides of a graph run (its ``parameters.yaml``), or None."""
-    file = run_dir / 'parameters.yaml'
-    if not file.is_file():
-        return None
-    try:
-        data = yaml.safe_load(file.read_text(encoding='utf-8')) or {}
-    except (OSError, yaml.YAMLError):
-        return None
-    for section in data.values() if isinstance(data, dict) else ():
-        values = section.get('ros__parameters', {}) if isinstance(section, dict) else {}
-        if 'scenario' in values:
-            return [str(v) for v in values.get('overrides', [])]
-    return None
-
-
-def _bag_custom_data(path: str | os.PathLike[str]) -> dict[str, str]:
-    """Return the ``custom_data`` of a bag's metadata (metadata.yaml, else the MCAP record)."""
-    from ..bags.reader import BagReader
-    with BagReader(path) as reader:
-        metadata = reader.metadata
-        if not metadata:
-            records = reader.metadata_records('rosbag2')
-            if records:
-                text = records[-1].get('serialized_metadata', '')
-                metadata = (yaml.safe_load(text) or {}) if text else {}
-                metadata = metadata.get('rosbag2_bagfile_information', metadata)
-    custom = (metadata or {}).get('custom_data') or {}
-    return {str(k): str(v) for k, v in custom.items()} if isinstance(custom, dict) else {}
-
-
-def find_runs(path: str | os.PathLike[str]) -> list[Path]:
-    """
-    Find the runs at ``path``: itself when it is a run or bag, else its sub-folders that are.
-
-    Raises
-    ------
-    AnalysisError
-        Nothing found (an empty directory, a folder without runs, a missing path).
-
-    """
-    path = Path(path)
-    if not path.exists():
-        raise AnalysisError(f'{path}: no such file or directory')
-    if path.is_file() or _run_kind(path) is not None:
-        return [path]
-    found = sorted(p for p in path.iterdir() if p.is_dir() and _run_kind(p) is not None)
-    found += sorted(p for p in path.glob('*.mcap'))
-    if not found:
-        raise AnalysisError(_nothing_found(path))
-    return found
-
-
 def load_runs(paths: Iterable[str | os.PathLike[str]]) -> list[RunData]:
-    """Read every run at each path (:func:`find_runs`) with :meth:`RunData.load`."""
+    """Read every run at each path (:func:`~.loading.find_runs`) with :meth:`RunData.load`."""
     runs: list[RunData] = []
     for path in paths:
         runs.extend(RunData.load(p) for p in find_runs(path))

@@ -51,8 +51,11 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Read the runs, write the figures and ``report.md``, print where they are."""
-    from ..analysis.report import check_run, FAIL, write_report
-    from ..analysis.run_data import AnalysisError, find_runs, RunData
+    from ..analysis.checks import check_run, FAIL
+    from ..analysis.loading import find_runs
+    from ..analysis.report import write_report
+    from ..analysis.run_data import RunData
+    from ..analysis.series import AnalysisError
     formats = tuple(f.strip().lower() for f in args.formats.split(',') if f.strip())
     unknown = [f for f in formats if f not in ('png', 'svg', 'pdf')]
     if unknown or not formats:

@@ -5,8 +5,8 @@
 
 A and B are anything ``aeroassist analyze`` reads (one run each), e.g. ``case3_nominal`` vs
 ``case3_redundant`` or ``case1`` (continuous thrust) vs ``case1_onoff``. The table
-(:func:`aeroassist_ros.analysis.report.comparison_rows`): propellant, final Δi, peak heat rate
-and wall temperature, the largest tracking error of each imposed output, each control's
+(:func:`aeroassist_ros.analysis.comparison.comparison_rows`): propellant, final Δi, peak heat
+rate and wall temperature, the largest tracking error of each imposed output, each control's
 extremes, and the largest |B - A| over time of each control and of α, β, σ, in display units.
 
 Exit codes: 0 printed, 2 a path that holds no run, or several.
@@ -40,8 +40,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Read both runs and print their comparison."""
-    from ..analysis.report import comparison_rows, format_comparison
-    from ..analysis.run_data import AnalysisError, find_runs, RunData
+    from ..analysis.comparison import comparison_rows, format_comparison
+    from ..analysis.loading import find_runs
+    from ..analysis.run_data import RunData
+    from ..analysis.series import AnalysisError
     try:
         runs = []
         for path in (args.a, args.b):
