@@ -4,7 +4,8 @@
 Analysis: unit-tagged series, derived quantities, the paper's figures, the report, the CLI.
 
 Runs are short core-only runs (20 s of each inverse maneuver) written to temporary folders by
-the same :func:`~aeroassist_ros.core.mission.runner.run_scenario` as ``aeroassist run --core-only``.
+the same :func:`~aeroassist_ros.core.mission.runner.run_scenario` as
+``aeroassist run --core-only``.
 Derived quantities are checked against independent computations (the mass equation C6, L/D
 recovered from the recorded motion against the aerodynamic model, (L/D)max as an upper bound);
 figures are rendered and their text checked for overlaps; bad input gets a clear error.

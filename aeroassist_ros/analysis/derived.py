@@ -20,8 +20,9 @@ import numpy as np
 from .series import AnalysisError
 from ..core.dynamics.rigid_body import rigid_body_loads, RIGID_BODY_STATES
 from ..core.earth.frames import dcm_from_quaternion, DEFAULT_EARTH, Earth
+from ..core.models.aero import TransitionAerodynamics
 from ..core.models.atmosphere import AtmosphereConfig, build_atmosphere
-from ..core.models.interfaces import AerodynamicModel, AtmosphereModel, ControlDeflections
+from ..core.models.interfaces import AtmosphereModel, ControlDeflections
 
 __all__ = ['freestream_temperature_K', 'lift_to_drag_from_motion', 'max_lift_to_drag_along',
            'model_lift_to_drag', 'run_atmosphere']
@@ -49,7 +50,7 @@ def freestream_temperature_K(atmosphere: AtmosphereModel, altitude_m: Any) -> np
     return np.asarray(atmosphere.properties(altitude_m).temperature_K, dtype=float)
 
 
-def model_lift_to_drag(aerodynamics: AerodynamicModel, alpha_rad: Any, mach: Any,
+def model_lift_to_drag(aerodynamics: TransitionAerodynamics, alpha_rad: Any, mach: Any,
                        knudsen: Any, temperature_K: Any, beta_rad: Any,
                        deflections: ControlDeflections = ControlDeflections()) -> np.ndarray:
     """
@@ -63,9 +64,9 @@ def model_lift_to_drag(aerodynamics: AerodynamicModel, alpha_rad: Any, mach: Any
                       dtype=float)
 
 
-def max_lift_to_drag_along(aerodynamics: AerodynamicModel, t_s: np.ndarray, mach: np.ndarray,
-                           knudsen: np.ndarray, temperature_K: np.ndarray, samples: int = 200
-                           ) -> tuple[np.ndarray, np.ndarray]:
+def max_lift_to_drag_along(aerodynamics: TransitionAerodynamics, t_s: np.ndarray,
+                           mach: np.ndarray, knudsen: np.ndarray, temperature_K: np.ndarray,
+                           samples: int = 200) -> tuple[np.ndarray, np.ndarray]:
     """
     (L/D)max and the angle of attack where it occurs [rad] at each time of ``t_s`` [s].
 

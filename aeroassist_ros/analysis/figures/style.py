@@ -64,7 +64,7 @@ def rc_params(style: FigureStyle) -> Any:
 
 
 #: A function that builds a figure.
-FigureBuilder = TypeVar('F', bound=Callable[..., Figure])
+FigureBuilder = TypeVar('FigureBuilder', bound=Callable[..., Figure])
 
 
 def styled(function: FigureBuilder) -> FigureBuilder:
