@@ -11,7 +11,7 @@ independent propagator (unless ``--no-check``), prints a short summary and write
 
 ``summary.json``
     The summary of ``PlaneChangeResult.summary()``
-    (:mod:`aeroassist_ros.core.planner.problems.plane_change_result`; DESIGN.md section 7 keys, SI
+    (:mod:`aeroassist_ros.core.planner.problems.plane_change.result`; DESIGN.md section 7 keys, SI
     unless the name says otherwise): ``propellant_fraction``, ``delta_i_final_deg``,
     ``max_heat_rate_W_cm2``, ``max_wall_temperature_K``,
     ``final_orbit`` (``radius_m`` = semi-major axis, ``eccentricity``, ``inclination_deg``, from
@@ -29,7 +29,7 @@ independent propagator (unless ``--no-check``), prints a short summary and write
     ``wall_temperature_K``, ``lift_to_drag``, ``max_lift_to_drag`` and
     ``alpha_max_lift_to_drag_rad`` (NaN outside the pass), ``mach``, ``knudsen``,
     ``dynamic_pressure_Pa``. Units: ``PROFILE_UNITS`` of
-    :mod:`aeroassist_ros.core.planner.problems.plane_change_result`. Read with
+    :mod:`aeroassist_ros.core.planner.problems.plane_change.result`. Read with
     ``numpy.load('profiles.npz')``.
 
 Exit codes: 0 planned and checked, 1 planned but the re-integration check failed (files are
@@ -87,11 +87,11 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
     ``propulsive_fraction``, then ``aeroassisted_fraction_<vehicle>`` and
     ``lands_in_target_<vehicle>`` for every vehicle (empty fractions where no plan was found).
     """
-    from ..progress import Progress
     from ..analysis.figures import crossover, figure_sweep, save_figure
     from ..core.config.params import ConfigError
-    from ..core.planner.problems.plane_change import PlaneChangePlanner
     from ..core.config.resources import writable_directory
+    from ..core.planner.problems.plane_change import PlaneChangePlanner
+    from ..progress import Progress
     try:
         values = [float(v) for v in str(args.sweep).split(',') if v.strip()]
     except ValueError:
@@ -155,13 +155,13 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
 
 def run(args: argparse.Namespace) -> int:
     """Plan, check, write ``summary.json`` and ``profiles.npz``, print a summary."""
-    from ..progress import Progress
     from ..core.config.params import ConfigError
     from ..core.config.resources import writable_directory
+    from ..core.models.vehicle import load_vehicle
     from ..core.planner.problems.plane_change import (load_plane_change_config, PlaneChangePlanner,
                                                       PlaneChangeUnreachable)
     from ..core.planner.solve import PlannerError
-    from ..core.models.vehicle import load_vehicle
+    from ..progress import Progress
     try:
         config = load_plane_change_config(str(args.config) if args.config else None,
                                           list(args.overrides))

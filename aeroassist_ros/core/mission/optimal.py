@@ -3,7 +3,8 @@
 """
 The ``optimal`` scenarios: plan the plane change, then inverse-simulate its atmospheric pass.
 
-The planner (:class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangePlanner`) gives the
+The planner (:class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangePlanner`) gives
+the
 minimum-propellant c.g. trajectory on the whole timeline (deorbit impulse at t = 0, coast,
 atmospheric pass, coast, circularization impulse). The inverse simulation then finds the
 controls (delta_T or nu_T, delta_e, delta_a, delta_r) that make the full 6-DOF vehicle fly the
@@ -31,14 +32,15 @@ from typing import Any
 
 import numpy as np
 
-from ..planner.problems.plane_change import PlaneChangeConfig, PlaneChangePlanner
-from ..earth.frames import DEFAULT_EARTH, Earth
 from .histories import from_inverse_run
-from ..inverse.config import AttitudeGains, CostConfig, InverseConfig
-from ..inverse.run import run_inverse
-from ..config.params import Config, ConfigError, param
+from .model import build_model, surface_limits
 from .scenarios import ScenarioHeader
 from .summary import final_orbit, summarize
+from ..config.params import Config, ConfigError, param
+from ..earth.frames import DEFAULT_EARTH, Earth
+from ..inverse.config import AttitudeGains, CostConfig, InverseConfig
+from ..inverse.run import run_inverse
+from ..planner.problems.plane_change import PlaneChangeConfig, PlaneChangePlanner
 
 __all__ = ['OptimalInverseSettings', 'OptimalScenario', 'inverse_config_for_plan',
            'pass_summary', 'plan_profiles', 'run_optimal_scenario', 'window_of']
@@ -167,7 +169,8 @@ def pass_summary(inner: dict[str, Any], start_s: float, duration_s: float,
     """
     Summarize the inverse-simulated pass: the ``inverse`` part of an optimal run's summary.
 
-    ``inner`` is the pass's own summary (:func:`aeroassist_ros.core.mission.summary.summarize`), the
+    ``inner`` is the pass's own summary (:func:`aeroassist_ros.core.mission.summary.summarize`),
+    the
     window starts at ``start_s`` [s] on the plan's time axis and lasts ``duration_s`` [s];
     ``final_state`` is the 6-DOF state at its end (its orbit is the exit orbit). Shared by the
     core-only run and the node graph, so both summaries have the same keys.
@@ -197,15 +200,14 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
     errors, propellant of the pass in the 6-DOF, control extremes, chattering, cost) and the
     orbit the 6-DOF leaves the window on (``inverse.exit_orbit``).
     """
-    from .runner import build_model, surface_limits
     started = time.perf_counter()
     config: OptimalScenario = scenario.config
     if plan is None:
-        planner = PlaneChangePlanner(config.planner, scenario.vehicle)
+        planner = PlaneChangePlanner(config.planner, scenario.vehicle, scenario.atmosphere)
         plan = planner.solve(config.planner.delta_i_deg)
     start, end = window_of(plan.profiles, config.inverse.window_dynamic_pressure_Pa)
     inverse_config = inverse_config_for_plan(config.inverse, plan.profiles, start, end)
-    model = build_model(scenario.vehicle)
+    model = build_model(scenario.vehicle, scenario.atmosphere)
     limits, rates = surface_limits(scenario.vehicle)
     run = run_inverse(inverse_config, model, limits, rates, progress,
                       plan_profiles(plan.profiles, start, end))

@@ -63,8 +63,8 @@ from . import heating, rarefied
 from .panels import (build_reference_geometry, FlowCondition, panel_loads, ReferenceGeometry,
                      wind_direction_B)
 from .table import AeroTable, COEFFICIENT_NAMES, load_table
-from ...earth.constants import DEG
 from ..interfaces import AeroCoefficients, ControlDeflections
+from ...earth.constants import DEG
 from ...numerics.ops import is_symbolic, ops_for
 
 if TYPE_CHECKING:
@@ -211,6 +211,10 @@ class TransitionAerodynamics:
         h_beta = x0 * ca.tanh((beta - b_c) / x0)
         slope = self._residual_slope_function()(point)
         extension = value + slope[:, 0] * h_alpha + slope[:, 1] * h_beta
+        if aero.model == 'table':
+            # Table 1 at its own condition at every flight condition (vehicle key docstring).
+            mach, knudsen = aero.table_mach, aero.table_knudsen
+            temperature = aero.table_freestream_temperature_K
         body = ca.vertcat(*self.panel_coefficients(alpha, beta, mach, knudsen, controls,
                                                    temperature))
         return body + extension

@@ -39,9 +39,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ...numerics.compiled import cache_dir
-from ...earth.constants import DEG
 from ..interfaces import AeroCoefficients, ControlDeflections
+from ...earth.constants import DEG
+from ...numerics.compiled import cache_dir
 from ...numerics.ops import is_symbolic
 
 __all__ = ['TrimmedAerodynamics']
@@ -57,7 +57,8 @@ class TrimmedAerodynamics:
     """
     An aerodynamic model flown at the trim elevator: ``coefficients`` with C_my = 0 (module docs).
 
-    It satisfies :class:`~aeroassist_ros.core.models.interfaces.AerodynamicModel`, so the point-mass
+    It satisfies :class:`~aeroassist_ros.core.models.interfaces.AerodynamicModel`, so the
+    point-mass
     equations take it in place of the vehicle's model. Deflections passed to
     :meth:`coefficients` are increments about the trim (zero: the trimmed vehicle).
 
