@@ -1,13 +1,13 @@
 # Copyright 2026 aeroassist_ros maintainers
 # SPDX-License-Identifier: Apache-2.0
 """
-Physics recomputed from recorded states: the run's atmosphere, L/D and (L/D)max.
+Physics recomputed from recorded states: free-stream temperature, L/D and (L/D)max.
 
 Arrays in, arrays out (SI); :class:`~.run_data.RunData` chooses between a recorded history and
 these and wraps the result as a :class:`~.series.Series`. The models are the core's: the
-atmosphere from :func:`aeroassist_ros.core.models.atmosphere.build_atmosphere`, the
-aerodynamic model of the run's vehicle, and for the force balance the rigid-body loads and
-state layout of :mod:`aeroassist_ros.core.dynamics.rigid_body`. The heating of a state is the
+run's atmosphere (:attr:`~.run_data.RunData.atmosphere`), the aerodynamic model of the run's
+vehicle, and for the force balance the rigid-body loads and state layout of
+:mod:`aeroassist_ros.core.dynamics.rigid_body`. The heating of a state is the
 core's too (:func:`aeroassist_ros.core.mission.histories.heating_along`).
 """
 
@@ -21,28 +21,16 @@ from .series import AnalysisError
 from ..core.dynamics.rigid_body import rigid_body_loads, RIGID_BODY_STATES
 from ..core.earth.frames import dcm_from_quaternion, DEFAULT_EARTH, Earth
 from ..core.models.aero import TransitionAerodynamics
-from ..core.models.atmosphere import AtmosphereConfig, build_atmosphere
 from ..core.models.interfaces import AtmosphereModel, ControlDeflections
 
 __all__ = ['freestream_temperature_K', 'lift_to_drag_from_motion', 'max_lift_to_drag_along',
-           'model_lift_to_drag', 'run_atmosphere']
+           'model_lift_to_drag']
 
 #: Columns of the rigid-body state (position, velocity, attitude quaternion, mass).
 _R_BE_E = [RIGID_BODY_STATES.index(n) for n in ('r_x_E', 'r_y_E', 'r_z_E')]
 _V_BE_E = [RIGID_BODY_STATES.index(n) for n in ('v_x_E', 'v_y_E', 'v_z_E')]
 _Q_BE = [RIGID_BODY_STATES.index(n) for n in ('q0_BE', 'q1_BE', 'q2_BE', 'q3_BE')]
 _MASS = RIGID_BODY_STATES.index('mass')
-
-
-def run_atmosphere(scenario: Any) -> AtmosphereModel:
-    """
-    Return the atmosphere of a run: its scenario's ``atmosphere`` configuration, else US76.
-
-    ``scenario`` is a loaded :class:`~aeroassist_ros.core.mission.scenarios.Scenario` or None;
-    the model is built by :func:`~aeroassist_ros.core.models.atmosphere.build_atmosphere`.
-    """
-    config = getattr(getattr(scenario, 'config', None), 'atmosphere', None)
-    return build_atmosphere(config if isinstance(config, AtmosphereConfig) else None)
 
 
 def freestream_temperature_K(atmosphere: AtmosphereModel, altitude_m: Any) -> np.ndarray:

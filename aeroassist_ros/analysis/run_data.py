@@ -38,11 +38,12 @@ from typing import Any
 import numpy as np
 
 from .derived import (freestream_temperature_K, lift_to_drag_from_motion,
-                      max_lift_to_drag_along, model_lift_to_drag, run_atmosphere)
+                      max_lift_to_drag_along, model_lift_to_drag)
 from .loading import find_runs, LoadedRun, read_bag, read_plan, read_run
 from .series import AnalysisError, Series
 from ..core.dynamics.rigid_body import RIGID_BODY_STATES
 from ..core.mission.histories import heating_along, output_unit, units_of
+from ..core.models.atmosphere import build_atmosphere
 from ..core.models.interfaces import AtmosphereModel, ControlDeflections
 
 __all__ = ['RunData', 'load_runs']
@@ -413,9 +414,17 @@ class RunData:
 
     @property
     def atmosphere(self) -> AtmosphereModel:
-        """Atmosphere model of the run (:func:`~.derived.run_atmosphere` of its scenario)."""
+        """
+        Return the atmosphere the run flew: its scenario's, else the default one (US76).
+
+        The scenario's is built once when it is loaded (its ``atmosphere`` key); for an unknown
+        scenario :func:`~aeroassist_ros.core.models.atmosphere.build_atmosphere` builds the
+        default once per run.
+        """
         if 'atmosphere' not in self._cache:
-            self._cache['atmosphere'] = run_atmosphere(self.scenario_config())
+            scenario = self.scenario_config()
+            self._cache['atmosphere'] = scenario.atmosphere if scenario is not None else \
+                build_atmosphere()
         return self._cache['atmosphere']
 
     # -- derived quantities -------------------------------------------------------------------
