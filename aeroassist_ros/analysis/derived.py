@@ -19,7 +19,8 @@ import numpy as np
 
 from .series import AnalysisError
 from ..core.dynamics.rigid_body import rigid_body_loads, RIGID_BODY_STATES
-from ..core.earth.frames import dcm_from_quaternion, DEFAULT_EARTH, Earth
+from ..core.earth.attitude import dcm_from_quaternion
+from ..core.earth.frames import DEFAULT_EARTH, Earth
 from ..core.models.aero import TransitionAerodynamics
 from ..core.models.interfaces import AtmosphereModel, ControlDeflections
 
