@@ -22,9 +22,9 @@ Derived quantities (:meth:`RunData.delta_i`, :meth:`RunData.lift_to_drag`,
 :meth:`RunData.wall_temperature`) come from the histories when recorded there, else from the
 scenario's vehicle model and atmosphere along the recorded states (:mod:`.derived`).
 
-At about 660 lines this module is over the package's 600-line guide on purpose: it holds one
-class with one job, the access to one run's data (some 50 short accessors sharing one cache);
-reading runs is in :mod:`.loading`, the physics recomputed from the states in :mod:`.derived`.
+Why one module: it holds one class with one job, the access to one run's data (some 50 short
+accessors sharing one cache), a little over the package's 600-line guide; reading runs is in
+:mod:`.loading`, the physics recomputed from the states in :mod:`.derived`.
 """
 
 from __future__ import annotations
