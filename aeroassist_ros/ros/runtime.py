@@ -431,7 +431,7 @@ def declare_scenario(node: Node, default: str = 'case3_nominal') -> Any:
         Naming the parameter or the override, and the reason.
 
     """
-    from ..core.config.params import _parse_assignments
+    from ..core.config.params import parse_assignments
     from ..core.mission.scenarios import load_scenario
 
     where = f'ROS parameters of {node.get_name()}'
@@ -458,7 +458,7 @@ def declare_scenario(node: Node, default: str = 'case3_nominal') -> Any:
         if value != values[declared.name]:
             changed[declared.name] = value
     if changed:
-        merged = _parse_assignments(overrides, 'overrides')
+        merged = parse_assignments(overrides, 'overrides')
         merged.update(changed)
         try:
             scenario = load_scenario(str(name), merged)

@@ -271,7 +271,7 @@ class Config:
 
         String values are parsed as YAML scalars (``1e3``, ``true``, ``[0, 1, 2]``).
         """
-        items = _parse_assignments(overrides, source) if isinstance(overrides, list) else dict(
+        items = parse_assignments(overrides, source) if isinstance(overrides, list) else dict(
             overrides)
         nested = self.to_mapping()
         for key, value in items.items():
@@ -307,7 +307,7 @@ def _flatten(mapping: Mapping[str, Any], prefix: str = '') -> Iterator[tuple[str
             yield prefix + key, value
 
 
-def _parse_assignments(items: list[str], source: str) -> dict[str, Any]:
+def parse_assignments(items: list[str], source: str) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for item in items:
         key, sep, text = item.partition('=')

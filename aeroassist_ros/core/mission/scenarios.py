@@ -166,5 +166,5 @@ def _split_overrides(overrides: list[str] | dict[str, Any] | None) -> dict[str, 
         return {}
     if isinstance(overrides, dict):
         return dict(overrides)
-    from ..config.params import _parse_assignments
-    return _parse_assignments(list(overrides), '--set')
+    from ..config.params import parse_assignments
+    return parse_assignments(list(overrides), '--set')

@@ -59,7 +59,7 @@ from ..isolation import claim_run, DomainBusy, lock_file
 from ..nodes.planner import PlannerNodeConfig
 from ..nodes.recorder import dump_yaml, RecorderConfig
 from .supervisor import ChildSpec, ReadySpec, RunResult, Supervisor, SupervisorConfig
-from ...core.config.params import _parse_assignments, Config, ConfigError, param
+from ...core.config.params import Config, ConfigError, param, parse_assignments
 from ...core.config.resources import config_dir
 from ...core.mission.scenarios import load_scenario, Scenario
 
@@ -132,7 +132,7 @@ def split_overrides(overrides: Sequence[str] | None
     for item in overrides or []:
         head = item.partition('=')[0].strip().split('.', 1)[0]
         if head in NODE_CONFIGS or head == 'graph':
-            key, value = next(iter(_parse_assignments([item], '--set').items()))
+            key, value = next(iter(parse_assignments([item], '--set').items()))
             rest = key.split('.', 1)[1] if '.' in key else ''
             (graph if head == 'graph' else nodes.setdefault(head, {}))[rest] = value
         else:
