@@ -43,7 +43,7 @@ def stall(topics: list[str]) -> int:
 
     from aeroassist_ros.ros import ros_environment
     from aeroassist_ros.ros.contract import TOPICS
-    from aeroassist_ros.ros.nodes.recorder import message_class
+    from aeroassist_ros.ros.messages import message_class
 
     ros_environment()
     rclpy.init()

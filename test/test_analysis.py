@@ -438,7 +438,9 @@ def write_graph_bag(histories, bag_dir, scenario, chunk_size=786_432):
     ns; the recorder's own writer (rosbag2 layout) with ``custom_data`` scenario.
     """
     from aeroassist_ros.core.dynamics.rigid_body import RIGID_BODY_STATES
-    from aeroassist_ros.ros.nodes.recorder import BagWriter, message_definition, RecorderConfig
+    from aeroassist_ros.bags.definitions import message_definition
+    from aeroassist_ros.bags.writer import BagWriter
+    from aeroassist_ros.ros.nodes.recorder import RecorderConfig
     from mcap_ros2._dynamic import serialize_dynamic
     encode = serialize_dynamic(JOINT_STATE, message_definition(JOINT_STATE)[1])[JOINT_STATE]
     t = histories['t']
@@ -542,7 +544,7 @@ def test_a_bag_of_another_scenario_or_without_the_graph_is_refused(bag_dir, tmp_
     assert cli.main(['analyze', str(bag_dir), '--scenario', 'case3_nominal', '--out',
                      str(tmp_path / 'out')]) == 2
     assert "is a run of 'case1', not of 'case3_nominal'" in capsys.readouterr().err
-    from aeroassist_ros.ros.nodes.recorder import BagWriter
+    from aeroassist_ros.bags.writer import BagWriter
     with BagWriter(tmp_path / 'empty_bag') as bag:
         bag.add_topic('/chatter', JOINT_STATE)
     with pytest.raises(AnalysisError, match='not readable as a bag of the node graph'):

@@ -135,7 +135,8 @@ def test_the_recorder_resolves_its_topics_in_its_namespace(tmp_path):
     """Relative names and remapped ones resolve as the node's own publishers' would."""
     import rclpy
     from rclpy.node import Node
-    from aeroassist_ros.ros.nodes.recorder import BagWriter, Recorder
+    from aeroassist_ros.bags.writer import BagWriter
+    from aeroassist_ros.ros.nodes.recorder import Recorder
 
     ros_environment()
     context = rclpy.context.Context()

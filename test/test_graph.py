@@ -24,8 +24,8 @@ import types
 
 from aeroassist_ros.analysis.histories import read_graph_bag
 from aeroassist_ros.bags.reader import BagReader
-from aeroassist_ros.core.mission.histories import read_histories
 from aeroassist_ros.core.config.params import ConfigError, load_yaml
+from aeroassist_ros.core.mission.histories import read_histories
 from aeroassist_ros.core.mission.runner import run_scenario
 from aeroassist_ros.core.mission.scenarios import list_scenarios, load_scenario
 from aeroassist_ros.ros import contract
@@ -463,7 +463,7 @@ convert.joint_state_codec = joint_state_codec
     # The recorder's disk fills after 400 kB (partial write, then ENOSPC).
     'disk_full': ('recorder', """
 import errno, os
-from aeroassist_ros.ros import recorder as _rec
+from aeroassist_ros.bags import writer as _rec
 class _SmallDisk:
     def __init__(self, raw):
         self._raw, self.room = raw, 400_000
@@ -809,7 +809,7 @@ def test_the_nodes_the_launch_file_describes_run_the_graph(monkeypatch, tmp_path
     SIGINT the others get. The run must finish and leave a complete bag of every step.
     """
     import importlib.util
-    from aeroassist_ros.ros.nodes.recorder import dump_yaml
+    from aeroassist_ros.bags.writer import dump_yaml
     _stub_launch(monkeypatch)
     monkeypatch.delenv('FASTDDS_DEFAULT_PROFILES_FILE', raising=False)
     monkeypatch.delenv('FASTRTPS_DEFAULT_PROFILES_FILE', raising=False)

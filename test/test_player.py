@@ -116,7 +116,7 @@ class _FakeNode:
 
 def _write_bag(path, messages):
     """Write a bag of (topic, type, bytes, log time [ns]) in the given (any) order."""
-    from aeroassist_ros.ros.nodes.recorder import BagWriter
+    from aeroassist_ros.bags.writer import BagWriter
     with BagWriter(path) as writer:
         channels = {}
         for topic, type_name, data, t_ns in messages:

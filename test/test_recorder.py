@@ -16,10 +16,13 @@ from pathlib import Path
 import signal
 import sys
 
+from aeroassist_ros.bags import writer as bag_writer
+from aeroassist_ros.bags.definitions import message_definition
 from aeroassist_ros.bags.reader import BagReader
+from aeroassist_ros.bags.writer import BagWriter, repair_bag
+from aeroassist_ros.ros.messages import message_class
 from aeroassist_ros.ros.nodes import recorder as rec
 from aeroassist_ros.ros.nodes.demo import talker_messages, TALKER_TOPICS
-from aeroassist_ros.ros.nodes.recorder import BagWriter, message_class, repair_bag
 from mcap.exceptions import EndOfFile
 from mcap.reader import make_reader
 from mcap.records import Message
@@ -293,13 +296,13 @@ def test_a_full_disk_stops_the_bag_and_keeps_what_was_written(tmp_path, monkeypa
     """
     bag = tmp_path / 'full'
     disks = []
-    opened = rec._UnbufferedFile.__init__
+    opened = bag_writer._UnbufferedFile.__init__
 
     def small_disk(self, path):
         opened(self, path)
         self._raw = _SmallDisk(self._raw, 10**9 if room == 'close' else room)
         disks.append(self._raw)
-    monkeypatch.setattr(rec._UnbufferedFile, '__init__', small_disk)
+    monkeypatch.setattr(bag_writer._UnbufferedFile, '__init__', small_disk)
     writer = BagWriter(bag, rec.RecorderConfig(chunk_size_bytes=4096))
     channel = writer.add_topic('/chatter', 'std_msgs/msg/String', [QoSProfile(depth=10)])
     sent = [serialize_message(String(data=f'message {k:05d} ' + 'x' * 100)) for k in range(600)]
@@ -308,15 +311,15 @@ def test_a_full_disk_stops_the_bag_and_keeps_what_was_written(tmp_path, monkeypa
         for k, data in enumerate(sent):
             writer.write(channel, data, 1000 + k, 1000 + k, k)
         disks[0].room = 3000  # the last chunk fits, the summary and footer do not
-        with pytest.raises(rec.BagWriteError) as caught:
+        with pytest.raises(bag_writer.BagWriteError) as caught:
             writer.close()
         error = caught.value
     else:
-        with pytest.raises(rec.BagWriteError) as caught:
+        with pytest.raises(bag_writer.BagWriteError) as caught:
             for k, data in enumerate(sent):
                 writer.write(channel, data, 1000 + k, 1000 + k, k)
         error = caught.value
-        with pytest.raises(rec.BagWriteError):  # stopped: nothing more goes to the file
+        with pytest.raises(bag_writer.BagWriteError):  # stopped: nothing more goes to the file
             writer.write(channel, sent[0], 5000, 5000, 0)
         writer.close()  # closes what there is; the refusal was already reported
     assert error.errno == errno.ENOSPC
@@ -338,13 +341,13 @@ def test_message_definition_is_laid_out_as_rosbag2_does():
     text = {name: (SHARE / f'{name}.msg').read_text() for name in (
         'sensor_msgs/msg/JointState', 'std_msgs/msg/Header', 'builtin_interfaces/msg/Time')}
     separator = '=' * 80 + '\n'
-    assert rec.message_definition('sensor_msgs/msg/JointState') == ('ros2msg', (
+    assert message_definition('sensor_msgs/msg/JointState') == ('ros2msg', (
         text['sensor_msgs/msg/JointState'] + '\n' + separator + 'MSG: std_msgs/Header\n'
         + text['std_msgs/msg/Header'] + '\n' + separator + 'MSG: builtin_interfaces/Time\n'
         + text['builtin_interfaces/msg/Time']))
-    assert rec.message_definition('std_msgs/msg/String') == (
+    assert message_definition('std_msgs/msg/String') == (
         'ros2msg', (SHARE / 'std_msgs/msg/String.msg').read_text())
-    encoding, odometry = rec.message_definition('nav_msgs/msg/Odometry')
+    encoding, odometry = message_definition('nav_msgs/msg/Odometry')
     headers = [line for line in odometry.splitlines() if line.startswith('MSG: ')]
     # Depth first in sorted order, each type once; same-package names get the package prefix.
     assert headers == ['MSG: geometry_msgs/PoseWithCovariance', 'MSG: geometry_msgs/Pose',
@@ -352,21 +355,22 @@ def test_message_definition_is_laid_out_as_rosbag2_does():
                        'MSG: geometry_msgs/TwistWithCovariance', 'MSG: geometry_msgs/Twist',
                        'MSG: geometry_msgs/Vector3', 'MSG: std_msgs/Header',
                        'MSG: builtin_interfaces/Time']
-    assert rec.message_definition('no_such_msgs/msg/Nothing') == ('unknown', '')
+    assert message_definition('no_such_msgs/msg/Nothing') == ('unknown', '')
 
 
 def test_offered_qos_yaml_is_rosbag2s():
     profile = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL,
                          deadline=Duration(seconds=1, nanoseconds=500_000_000))
-    assert rec.offered_qos_yaml([profile]) == '\n'.join([
+    assert bag_writer.offered_qos_yaml([profile]) == '\n'.join([
         '- history: keep_last', '  depth: 10', '  reliability: reliable',
         '  durability: transient_local', '  deadline:', '    sec: 1', '    nsec: 500000000',
         '  lifespan:', '    sec: 0', '    nsec: 0', '  liveliness: system_default',
         '  liveliness_lease_duration:', '    sec: 0', '    nsec: 0',
         '  avoid_ros_namespace_conventions: false'])
-    assert yaml.safe_load(rec.dump_yaml({'a': '', 'b': [], 'c': {}, 'd': 'true', 'e': [1, 2],
-                                         'f': [{'g': 1, 'h': {'i': 'x y'}}]})) == {
+    assert yaml.safe_load(bag_writer.dump_yaml({'a': '', 'b': [], 'c': {}, 'd': 'true',
+                                                'e': [1, 2],
+                                                'f': [{'g': 1, 'h': {'i': 'x y'}}]})) == {
         'a': '', 'b': [], 'c': None, 'd': 'true', 'e': [1, 2], 'f': [{'g': 1, 'h': {'i': 'x y'}}]}
 
 

@@ -16,6 +16,7 @@ from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 S2 = math.sqrt(0.5)
@@ -79,24 +80,24 @@ def test_frame_changes_flip_the_right_axes():
 
 
 def test_quaternion_of_known_rotations():
-    np.testing.assert_allclose(cv.quaternion_from_dcm(np.eye(3)), [0, 0, 0, 1])
-    np.testing.assert_allclose(cv.quaternion_from_dcm(_rz(math.pi / 2)), [0, 0, S2, S2],
+    np.testing.assert_allclose(cv.ros_quaternion_from_dcm(np.eye(3)), [0, 0, 0, 1])
+    np.testing.assert_allclose(cv.ros_quaternion_from_dcm(_rz(math.pi / 2)), [0, 0, S2, S2],
                                atol=1e-15)
     rng = np.random.default_rng(1)
     for _ in range(20):
         q = rng.normal(size=4)
         q /= np.linalg.norm(q)
-        dcm = cv.dcm_from_quaternion(q)
-        np.testing.assert_allclose(cv.quaternion_from_dcm(dcm), q * np.sign(q[3]), atol=1e-12)
+        dcm = cv.dcm_from_ros_quaternion(q)
+        np.testing.assert_allclose(cv.ros_quaternion_from_dcm(dcm), q * np.sign(q[3]), atol=1e-12)
 
 
 def test_quaternion_and_dcm_are_validated():
     with pytest.raises(ValueError, match='not a unit quaternion'):
-        cv.dcm_from_quaternion([0.0, 0.0, 0.0, 2.0])
+        cv.dcm_from_ros_quaternion([0.0, 0.0, 0.0, 2.0])
     with pytest.raises(ValueError, match=r'quaternion\[3\] \(w\)'):
-        cv.dcm_from_quaternion([0.0, 0.0, 0.0, math.nan])
+        cv.dcm_from_ros_quaternion([0.0, 0.0, 0.0, math.nan])
     with pytest.raises(ValueError, match='not a rotation matrix'):
-        cv.quaternion_from_dcm(np.diag([1.0, 1.0, -1.0]))
+        cv.ros_quaternion_from_dcm(np.diag([1.0, 1.0, -1.0]))
 
 
 def test_orientation_relative_to_enu_heading_north_is_yaw_90_deg():
@@ -126,7 +127,7 @@ def test_odometry_of_a_level_northbound_vehicle_at_lat0_lon0():
     q = msg.pose.pose.orientation
     q = np.array([q.x, q.y, q.z, q.w])
     np.testing.assert_allclose(np.abs(q), [S2, 0.0, S2, 0.0], atol=1e-15)
-    dcm_E_FLU = cv.dcm_from_quaternion(q)
+    dcm_E_FLU = cv.dcm_from_ros_quaternion(q)
     np.testing.assert_allclose(dcm_E_FLU @ [1, 0, 0], [0, 0, 1], atol=1e-15)
     np.testing.assert_allclose(dcm_E_FLU @ [0, 0, 1], [1, 0, 0], atol=1e-15)
     lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
@@ -138,7 +139,7 @@ def test_odometry_of_a_level_northbound_vehicle_at_lat0_lon0():
 def test_odometry_round_trip_and_serialization():
     rng = np.random.default_rng(3)
     q = rng.normal(size=4)
-    dcm_BE = cv.dcm_from_quaternion(q / np.linalg.norm(q))
+    dcm_BE = cv.dcm_from_ros_quaternion(q / np.linalg.norm(q))
     state = cv.VehicleState(7.25, rng.normal(size=3) * 6.4e6, dcm_BE, rng.normal(size=3) * 7e3,
                             rng.normal(size=3) * 0.1)
     msg = cv.odometry_from_state(*state)
@@ -272,7 +273,7 @@ def test_path_round_trip():
 def _random_state(seed):
     rng = np.random.default_rng(seed)
     q = rng.normal(size=4)
-    return (rng.normal(size=3) * 6.4e6, cv.dcm_from_quaternion(q / np.linalg.norm(q)),
+    return (rng.normal(size=3) * 6.4e6, cv.dcm_from_ros_quaternion(q / np.linalg.norm(q)),
             rng.normal(size=3) * 7e3, rng.normal(size=3) * 0.1)
 
 
@@ -302,7 +303,7 @@ def test_codec_bytes_are_the_messages_of_the_object_path():
     assert (back.altitude, back.status.status) == (81e3, navsat.status.status)
 
     clock = cv.clock_codec().encode(t_ns, ())
-    assert cv.nanoseconds_from_time(deserialize_message(clock, cv.Clock).clock) == t_ns
+    assert cv.nanoseconds_from_time(deserialize_message(clock, Clock).clock) == t_ns
     assert cv.stamp_of_cdr(clock) == t_ns
 
 

@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from ..bags.reader import BagReader
+from ..bags.status import NodeStatus, statuses_of_diagnostic_array
 from ..core.dynamics.rigid_body import RIGID_BODY_STATES
 
 __all__ = ['ACHIEVED_OUTPUT', 'GraphBag', 'NodeStatus', 'histories_from_bag', 'read_graph_bag']
@@ -44,20 +45,7 @@ ACHIEVED_OUTPUT = {'speed': 'speed', 'altitude': 'altitude', 'latitude': 'latitu
                    'inclination_change': 'inclination_change',
                    'angle_of_attack': 'angle_of_attack', 'sideslip': 'sideslip',
                    'bank_angle': 'bank_angle', 'roll_rate_law': 'roll_rate'}
-_LEVELS = {0: 'OK', 1: 'WARN', 2: 'ERROR', 3: 'STALE'}
 _NS_PER_S = 1_000_000_000
-
-
-@dataclasses.dataclass(frozen=True)
-class NodeStatus:
-    """The last status a node published: sim time [s], level, message, values (text)."""
-
-    stamp_s: float
-    level: str
-    message: str
-    values: dict[str, str]
-    #: Wall-clock publication time [ns] (the bag's publish time).
-    sent_ns: int = 0
 
 
 @dataclasses.dataclass
@@ -233,16 +221,10 @@ def _profile(msg: Any) -> dict[str, np.ndarray]:
 
 def _add_status(statuses: dict[str, NodeStatus], msg: Any, sent_ns: int) -> None:
     """Keep the latest status of each node (by publication time: equal stamps are common)."""
-    stamp = int(msg.header.stamp.sec) + int(msg.header.stamp.nanosec) * 1e-9
-    for status in msg.status:
-        name = str(status.name)
-        if name in statuses and statuses[name].sent_ns > sent_ns:
+    for status in statuses_of_diagnostic_array(msg, sent_ns):
+        if status.name in statuses and statuses[status.name].sent_ns > sent_ns:
             continue
-        level = status.level
-        number = level[0] if isinstance(level, (bytes, bytearray)) else int(level)
-        statuses[name] = NodeStatus(stamp, _LEVELS.get(number, str(number)), str(status.message),
-                                    {str(kv.key): str(kv.value) for kv in status.values},
-                                    sent_ns)
+        statuses[status.name] = status
 
 
 def histories_from_bag(bag: str | os.PathLike[str], namespace: str = '') -> dict[str, np.ndarray]:

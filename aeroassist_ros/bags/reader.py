@@ -4,8 +4,8 @@
 Read rosbag2-style MCAP bags without ROS: the ``mcap`` library and ``mcap_ros2`` decoding.
 
 A bag is a directory ``<name>/`` holding ``<name>_0.mcap`` and ``metadata.yaml`` (the rosbag2
-layout written by :mod:`aeroassist_ros.ros.nodes.recorder` and by ``ros2 bag record -s mcap``), or a
-bare ``.mcap`` file. Nothing here imports rclpy or message packages: messages are decoded from
+layout written by :mod:`aeroassist_ros.bags.writer` and by ``ros2 bag record -s mcap``), or a bare
+``.mcap`` file. Nothing here imports rclpy or message packages: messages are decoded from
 the ``ros2msg`` schemas stored in the file, so a bag reads on any machine.
 
 A file whose writer was killed has no summary and may end inside a record. :class:`BagReader`

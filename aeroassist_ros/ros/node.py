@@ -45,6 +45,7 @@ from .contract import (DIAGNOSTICS, diagnostics_qos, latched_qos, recording_copy
                        TOPICS, view_qos)
 from .convert import diagnostic_array_from_status
 from .lockstep import LockstepConfig, LockstepError
+from .messages import message_class
 from ..core.config.params import Config, ConfigError, param
 
 __all__ = ['EXIT_OK', 'EXIT_FAILED', 'EXIT_CONFIG', 'EXIT_TIMEOUT', 'GraphNodeConfig',
@@ -136,7 +137,6 @@ class GraphNode:
 
     def publisher(self, topic: str) -> Any:
         """Create the publisher of a topic of the contract (its type and QoS)."""
-        from .nodes.recorder import message_class
         entry = TOPICS[topic]
         msg_type = message_class(entry.type_name)
         qos = latched_qos() if entry.qos == 'latched' else stream_qos()
@@ -242,7 +242,6 @@ class GraphNode:
             After ``timeout_s`` [s], naming ``what`` was awaited and the publishers seen.
 
         """
-        from .nodes.recorder import message_class
         received: list[Any] = []
         subscription = self.node.create_subscription(
             message_class(TOPICS[topic].type_name), topic, received.append, latched_qos())

@@ -13,7 +13,8 @@ message published. A node that dies, fails or stops answering (the lockstep time
 run with a message naming it; SIGINT or SIGTERM ends it cleanly; in every case the bag is
 closed and readable. The bag is then read back without ROS
 (:func:`aeroassist_ros.analysis.histories.read_graph_bag`) into the histories of a core-only
-run, and the summary is computed from them by :func:`aeroassist_ros.core.mission.summary.summarize`.
+run, and the summary is computed from them by
+:func:`aeroassist_ros.core.mission.summary.summarize`.
 
 ``--set`` keys: ``<node>.<parameter>`` sets a node's parameter (``dynamics.lockstep.
 real_time_factor=1``, ``recorder.compression=zstd``; nodes ``recorder``,
@@ -52,13 +53,14 @@ import threading
 import time
 from typing import Any, IO
 
+from .supervisor import ChildSpec, ReadySpec, RunResult, Supervisor, SupervisorConfig
 from ..contract import NODES, recorded_topics
+from ..isolation import claim_run, DomainBusy, lock_file
 from ..nodes.dynamics import DynamicsNodeConfig
 from ..nodes.inverse import InverseNodeConfig
-from ..isolation import claim_run, DomainBusy, lock_file
 from ..nodes.planner import PlannerNodeConfig
-from ..nodes.recorder import dump_yaml, RecorderConfig
-from .supervisor import ChildSpec, ReadySpec, RunResult, Supervisor, SupervisorConfig
+from ..nodes.recorder import RecorderConfig
+from ...bags.writer import dump_yaml
 from ...core.config.params import Config, ConfigError, param, parse_assignments
 from ...core.config.resources import config_dir
 from ...core.mission.scenarios import load_scenario, Scenario

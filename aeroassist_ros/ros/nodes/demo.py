@@ -94,7 +94,7 @@ def _talker(args: argparse.Namespace, stop: Any) -> int:
     from rclpy.node import Node
 
     from .. import runtime
-    from .recorder import message_class
+    from ..messages import message_class
 
     node = Node(args.node_name, start_parameter_services=False)
     publishers: dict[str, Any] = {

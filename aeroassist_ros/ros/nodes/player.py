@@ -109,7 +109,7 @@ class Player:
         from rosgraph_msgs.msg import Clock
 
         from ...bags.reader import BagReader
-        from .recorder import message_class
+        from ..messages import message_class
         from ..runtime import StopRequest
 
         self.node = node

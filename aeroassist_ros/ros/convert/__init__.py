@@ -1,0 +1,70 @@
+# Copyright 2026 aeroassist_ros maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The one door that converts core-level numbers to ROS messages and back.
+
+Everything that crosses the ROS boundary goes through here: time, named vectors, sampled
+profiles, the vehicle state, node statuses, and the change from the aerospace frames of the
+core to the ROS frames of REP-103. The functions are pure (no node, no clock); incoming messages
+are checked, and a NaN or an infinity raises a :class:`ValueError` naming the field. Callers
+import this package (``from . import convert; convert.odometry_from_state(...)``); the modules
+behind it hold one kind each:
+
+- :mod:`.stamps` -- float seconds, ``builtin_interfaces/Time`` and ``Duration``, integer
+  nanoseconds, ``rosgraph_msgs/Clock``;
+- :mod:`.frames` -- body FRD <-> FLU, local NED <-> ENU, ROS orientations ``(x, y, z, w)`` built
+  on the core's quaternion of a direction-cosine matrix;
+- :mod:`.vectors` -- named vectors (controls, flight state) <-> ``sensor_msgs/JointState``;
+- :mod:`.profiles` -- sampled profiles <-> ``trajectory_msgs/JointTrajectory``;
+- :mod:`.state` -- vehicle state -> ``nav_msgs/Odometry`` (and back), planned positions ->
+  ``nav_msgs/Path`` of ECEF poses;
+- :mod:`.navsat` -- ECEF position -> WGS-84 geodetic coordinates -> ``sensor_msgs/NavSatFix``;
+- :mod:`.status` -- a node's status <-> ``diagnostic_msgs/DiagnosticArray`` (the record itself:
+  :mod:`aeroassist_ros.bags.status`);
+- :mod:`.codec` -- fixed-layout CDR bytes of the per-step messages of the lockstep, and the
+  leading stamp of a serialized message;
+- :mod:`.checks` -- the checks of incoming numbers shared by the above.
+
+Message layouts: DESIGN.md section 2, "Messages".
+"""
+
+from .checks import check_rotation, finite_array, finite_scalar, finite_vector3
+from .codec import clock_codec, FixedLayoutCodec, joint_state_codec, JointStateCodec, stamp_of_cdr
+from .frames import (BODY_FRAME, dcm_from_ros_quaternion, EARTH_FRAME, ENU_FROM_NED,
+                     enu_from_ned, FLU_FROM_FRD, flu_from_frd, frd_from_flu, ned_from_enu,
+                     orientation_enu_from_ned, ros_quaternion_from_dcm)
+from .navsat import (ecef_from_geodetic, geodetic_from_ecef, navsat_codec, navsat_from_position,
+                     NAVSAT_VALUES, navsat_values, position_from_navsat, WGS84_A_M, WGS84_E2,
+                     WGS84_F)
+from .profiles import joint_trajectory_from_profile, profile_from_joint_trajectory, ProfileSeries
+from .stamps import (clock_from_seconds, duration_from_seconds, nanoseconds_from_seconds,
+                     nanoseconds_from_time, NS_PER_S, seconds_from_duration,
+                     seconds_from_nanoseconds, seconds_from_time, time_from_nanoseconds,
+                     time_from_seconds)
+from .state import (odometry_codec, odometry_from_state, ODOMETRY_VALUES, odometry_values,
+                    odometry_values_of_state, path_from_positions, positions_from_path,
+                    state_from_odometry, VehicleState)
+from .status import (diagnostic_array_from_status, NodeStatus, status_from_diagnostic_array,
+                     STATUS_LEVELS)
+from .vectors import (joint_state_from_named, named_from_joint_state, NamedVector,
+                      vector_from_joint_state)
+
+__all__ = [
+    'NS_PER_S', 'EARTH_FRAME', 'BODY_FRAME', 'FLU_FROM_FRD', 'ENU_FROM_NED',
+    'nanoseconds_from_seconds', 'seconds_from_nanoseconds',
+    'time_from_seconds', 'seconds_from_time', 'time_from_nanoseconds', 'nanoseconds_from_time',
+    'duration_from_seconds', 'seconds_from_duration', 'clock_from_seconds',
+    'flu_from_frd', 'frd_from_flu', 'enu_from_ned', 'ned_from_enu',
+    'ros_quaternion_from_dcm', 'dcm_from_ros_quaternion', 'orientation_enu_from_ned',
+    'NamedVector', 'joint_state_from_named', 'named_from_joint_state', 'vector_from_joint_state',
+    'ProfileSeries', 'joint_trajectory_from_profile', 'profile_from_joint_trajectory',
+    'VehicleState', 'odometry_from_state', 'state_from_odometry',
+    'navsat_from_position', 'position_from_navsat', 'geodetic_from_ecef',
+    'ecef_from_geodetic', 'WGS84_A_M', 'WGS84_F', 'WGS84_E2',
+    'stamp_of_cdr', 'FixedLayoutCodec', 'JointStateCodec', 'joint_state_codec', 'clock_codec',
+    'ODOMETRY_VALUES', 'odometry_values', 'odometry_values_of_state', 'odometry_codec',
+    'NAVSAT_VALUES', 'navsat_values', 'navsat_codec',
+    'path_from_positions', 'positions_from_path',
+    'STATUS_LEVELS', 'NodeStatus', 'diagnostic_array_from_status', 'status_from_diagnostic_array',
+    'check_rotation', 'finite_array', 'finite_scalar', 'finite_vector3',
+]
