@@ -6,8 +6,8 @@ Lockstep speed: bare rclpy ping-pong between two processes, and our lockstep pai
 Prints, as the median of several runs: round trips per second and p50 latency of a bare rclpy
 ping-pong (std_msgs/Header both ways, reliable QoS, SingleThreadedExecutor ``spin_once`` loops,
 the idiomatic way), then the steps per second of the toy lockstep pair of
-:mod:`aeroassist_ros.ros.nodes.demo` (plant publishes /clock and the state, waits for the controller's
-stamped reply) and its ratio to the bare rate.
+:mod:`aeroassist_ros.ros.nodes.demo` (plant publishes /clock and the state, waits for the
+controller's stamped reply) and its ratio to the bare rate.
 
 Usage: ``python bench/bench_pingpong.py [--runs 5] [--round-trips 3000]``.
 """

@@ -690,9 +690,8 @@ def test_the_contract_names_what_the_analysis_reads():
 
 def test_the_compiled_heating_equals_the_core_heating():
     from aeroassist_ros.core.dynamics.common import BufferedFunction
-    from aeroassist_ros.core.mission.histories import heating_along
+    from aeroassist_ros.core.dynamics.outputs import heating_along, heating_function
     from aeroassist_ros.core.mission.runner import build_model
-    from aeroassist_ros.ros.nodes.dynamics import heating_function
 
     scenario = load_scenario('case1')
     model = build_model(scenario.vehicle)
@@ -860,7 +859,7 @@ def test_the_nodes_the_launch_file_describes_run_the_graph(monkeypatch, tmp_path
 def test_an_optimal_plan_crosses_the_wire_bit_for_bit():
     """The plan the planner node publishes is the plan the other nodes rebuild, exactly."""
     from aeroassist_ros.ros.convert import joint_trajectory_from_profile
-    from aeroassist_ros.ros.nodes.inverse import plan_of_profile
+    from aeroassist_ros.ros.problem import plan_of_profile
     from aeroassist_ros.ros.nodes.planner import plan_profile
     from rclpy.serialization import deserialize_message, serialize_message
     from trajectory_msgs.msg import JointTrajectory

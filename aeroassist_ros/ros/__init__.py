@@ -7,18 +7,30 @@ Non-ROS work must not be implemented here; the numbers come from :mod:`aeroassis
 
 Modules:
 
-- :mod:`.convert` -- the one module that converts core numbers to messages and back: time
-  (float seconds, builtin_interfaces/Time, integer nanoseconds), named vectors, profiles,
-  vehicle state, and the frame changes at the boundary (body FRD to FLU, NED to ENU).
-- :mod:`.recorder` -- writes MCAP bags the way rosbag2's MCAP storage does (library and node).
-- :mod:`.player` -- republishes a bag with its original timing and QoS, and ``/clock``.
+- :mod:`.contract` -- the one table of the wire: topics, their types and QoS, the names of the
+  named vectors.
+- :mod:`.convert` -- the one door that converts core numbers to messages and back, a package
+  split by kind: time, frames (body FRD to FLU, NED to ENU), named vectors, profiles, vehicle
+  state and path, NavSatFix, status, fixed-layout CDR codecs.
+- :mod:`.messages` -- the Python message class of a ROS type name.
+- :mod:`.node` -- the base of the graph nodes (:class:`~.node.GraphNode`: start-up, parameters,
+  counted publishers, status, exit codes); not a node itself.
+- :mod:`.problem` -- the inverse problem the inverse and dynamics nodes run (from the scenario
+  and the plan), shared by both.
 - :mod:`.lockstep` -- the lockstep protocol between the node that owns sim time and its peers.
-- :mod:`.supervisor` -- starts node processes, checks readiness, relays logs, stops in order.
-- :mod:`.runtime` -- process plumbing shared by the nodes (signals, matching waits, takes).
-- :mod:`.demo` -- small demonstration nodes (a talker, a toy lockstep plant and controller) used
-  by the tests and the benchmarks.
+- :mod:`.runtime` -- process plumbing shared by the nodes (signals, matching waits, takes,
+  parameters from Config classes).
+- :mod:`.isolation` -- one run per ROS domain (lock files, domain claims).
+- :mod:`.nodes` -- the executables, one module each (none imports another):
+  ``trajectory_planner`` (:mod:`.nodes.planner`), ``inverse_simulation``
+  (:mod:`.nodes.inverse`), ``dynamics`` (:mod:`.nodes.dynamics`), ``recorder``
+  (:mod:`.nodes.recorder`), ``player`` (:mod:`.nodes.player`) and the demonstration nodes
+  (:mod:`.nodes.demo`) used by the tests and the benchmarks.
+- :mod:`.graph` -- the node graph of a run: :mod:`.graph.supervisor` starts node processes,
+  checks readiness, relays logs, stops in order; :mod:`.graph.run` runs a scenario as a graph.
 
-Bags are read without ROS by :mod:`aeroassist_ros.bags.reader`.
+Bags are written and read without ROS by :mod:`aeroassist_ros.bags` (the MCAP writer, the reader,
+message definitions and the node status record).
 
 :func:`ros_environment` gives a process what rclpy needs from the interpreter's own prefix
 (the virtual environment holding the ROS 2 wheels is an ament prefix), so the executables work

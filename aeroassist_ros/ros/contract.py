@@ -32,6 +32,7 @@ from typing import Any, NamedTuple
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from ..core.dynamics.outputs import HEATING_OUTPUTS
 from ..core.dynamics.rigid_body import RIGID_BODY_CONTROLS, RIGID_BODY_STATES
 
 __all__ = ['NODES', 'Topic', 'TOPICS', 'STATE_VECTOR_NAMES', 'control_names',
@@ -92,15 +93,15 @@ DIAGNOSTICS = Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'diag
 #: impulse beyond the mean thrust [N s] and the step index k.
 STATE_VECTOR_NAMES = (*RIGID_BODY_STATES, 'impulse_excess', 'step')
 #: Names ``state/flight`` adds to the rigid-body model's outputs.
-FLIGHT_EXTRA_NAMES = ('heat_rate', 'wall_temperature')
+FLIGHT_EXTRA_NAMES = HEATING_OUTPUTS
 #: Limits the inverse simulation reports as saturated (``saturated/<limit>`` flags).
 SATURATION_LIMITS = ('thrust_min', 'thrust_max', 'propellant', 'elevator', 'aileron',
                      'rudder')
 
 
 #: ``guidance/profile`` of an optimal scenario: joint name -> the planner profile it carries
-#: (:data:`aeroassist_ros.core.planner.problems.plane_change_result.PROFILE_UNITS`), SI, on the plan's
-#: time axis (0 at the deorbit impulse). ``time`` repeats ``time_from_start`` exactly (ROS
+#: (:data:`aeroassist_ros.core.planner.problems.plane_change_result.PROFILE_UNITS`), SI, on the
+#: plan's time axis (0 at the deorbit impulse). ``time`` repeats ``time_from_start`` exactly (ROS
 #: durations are whole nanoseconds), so the nodes rebuild the plan's arrays bit for bit. The
 #: joints after ``time`` are published when the plan has them, finite ((L/D)max is NaN in the
 #: coasts, so it is not).

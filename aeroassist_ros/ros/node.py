@@ -204,9 +204,18 @@ class GraphNode:
         self._diagnostics.publish(msg)  # keep-last: a slow or absent monitor costs nothing
         self._last_status = time.monotonic()
 
+    def status_due(self, now: float | None = None) -> bool:
+        """
+        Tell whether ``status_period_s`` of wall time passed since the last status.
+
+        ``now`` is the ``time.monotonic()`` reading to compare (default: read it now).
+        """
+        now = time.monotonic() if now is None else now
+        return now - self._last_status >= self.config.status_period_s
+
     def maybe_report(self, level: str, message: str, **values: Any) -> None:
         """:meth:`report` if ``status_period_s`` of wall time passed since the last one."""
-        if time.monotonic() - self._last_status >= self.config.status_period_s:
+        if self.status_due():
             self.report(level, message, **values)
 
     # -- waiting --------------------------------------------------------------------------------

@@ -25,8 +25,8 @@ for both. Format of ``histories.npz`` (numpy ``savez_compressed``, read with
 ``desired/<output>``, ``achieved/<output>``
     Each imposed output's law and its value in the 6-DOF integration (SI).
 ``derived/<name>``
-    ``heat_rate`` [W/m^2], ``wall_temperature`` [K], ``lift_to_drag`` [1], ``cost`` [1],
-    ``newton_iterations`` [1].
+    ``heat_rate`` [W/m^2], ``wall_temperature`` [K] (:mod:`aeroassist_ros.core.dynamics.outputs`),
+    ``lift_to_drag`` [1], ``cost`` [1], ``newton_iterations`` [1].
 ``final_state``
     Internal state at the end of the run, shape (14,), and ``final_time`` [s].
 ``__units__``, ``__format__``
@@ -41,8 +41,9 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ['FORMAT_VERSION', 'from_inverse_run', 'read_histories', 'write_histories',
-           'heating_along']
+from ..dynamics.outputs import heating_along
+
+__all__ = ['FORMAT_VERSION', 'from_inverse_run', 'read_histories', 'write_histories']
 
 FORMAT_VERSION = 1
 
@@ -59,22 +60,6 @@ _OUTPUT_UNITS = {'speed': 'm/s', 'radius': 'm', 'altitude': 'm', 'mass': 'kg',
 def output_unit(name: str) -> str:
     """SI unit of a model output or imposed output."""
     return 'rad' if name in _ANGLE_OUTPUTS else _OUTPUT_UNITS.get(name, '1')
-
-
-def heating_along(vehicle: Any, atmosphere: Any, altitude_m: np.ndarray,
-                  speed_m_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Stagnation heat rate [W/m^2] and radiative-equilibrium wall temperature [K] along a path."""
-    altitude = np.asarray(altitude_m, dtype=float)
-    speed = np.asarray(speed_m_s, dtype=float)
-    if altitude.size == 0:
-        return np.zeros(0), np.zeros(0)
-    props = atmosphere.properties(altitude)
-    aero = vehicle.aerodynamics
-    mach = np.maximum(speed / props.speed_of_sound_m_s, 1.0)
-    knudsen = props.mean_free_path_m / aero.knudsen_reference_length_m
-    heat = np.asarray(aero.heat_rate_W_m2(props.density_kg_m3, speed, mach, knudsen,
-                                          props.temperature_K), dtype=float)
-    return heat, np.asarray(aero.wall_temperature_K(heat), dtype=float)
 
 
 def from_inverse_run(run: Any, model: Any, vehicle: Any) -> dict[str, np.ndarray]:

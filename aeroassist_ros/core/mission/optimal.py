@@ -41,7 +41,7 @@ from .scenarios import ScenarioHeader
 from .summary import final_orbit, summarize
 
 __all__ = ['OptimalInverseSettings', 'OptimalScenario', 'inverse_config_for_plan',
-           'pass_summary', 'plan_profiles', 'run_optimal_scenario', 'window_of']
+           'pass_problem', 'pass_summary', 'plan_profiles', 'run_optimal_scenario', 'window_of']
 
 #: Planner profile -> inverse-simulation output (SI on both sides).
 _PROFILE_OUTPUTS = {'angle_of_attack_rad': 'angle_of_attack', 'bank_angle_rad': 'bank_angle',
@@ -161,6 +161,21 @@ def inverse_config_for_plan(settings: OptimalInverseSettings, profiles: dict[str
         'compile': settings.compile}, source='optimal scenario')
 
 
+def pass_problem(settings: OptimalInverseSettings, profiles: dict[str, np.ndarray]
+                 ) -> tuple[InverseConfig, dict[str, tuple[np.ndarray, np.ndarray]], float]:
+    """
+    Return the inverse problem of a plan's atmospheric pass: (config, profile samples, start_s).
+
+    The window (:func:`window_of`), the paper's redundant problem on it
+    (:func:`inverse_config_for_plan`) and the samples of alpha_opt, sigma_opt, V_opt on its time
+    axis (:func:`plan_profiles`); ``start_s`` [s] is the window start on the plan's time axis.
+    Shared by the core-only run and the graph's nodes, so both run the same problem.
+    """
+    start, end = window_of(profiles, settings.window_dynamic_pressure_Pa)
+    config = inverse_config_for_plan(settings, profiles, start, end)
+    return config, plan_profiles(profiles, start, end), start
+
+
 def pass_summary(inner: dict[str, Any], start_s: float, duration_s: float,
                  window_dynamic_pressure_Pa: float, final_state: np.ndarray,
                  earth: Earth = DEFAULT_EARTH) -> dict[str, Any]:
@@ -203,12 +218,10 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
     if plan is None:
         planner = PlaneChangePlanner(config.planner, scenario.vehicle)
         plan = planner.solve(config.planner.delta_i_deg)
-    start, end = window_of(plan.profiles, config.inverse.window_dynamic_pressure_Pa)
-    inverse_config = inverse_config_for_plan(config.inverse, plan.profiles, start, end)
+    inverse_config, profiles, start = pass_problem(config.inverse, plan.profiles)
     model = build_model(scenario.vehicle)
     limits, rates = surface_limits(scenario.vehicle)
-    run = run_inverse(inverse_config, model, limits, rates, progress,
-                      plan_profiles(plan.profiles, start, end))
+    run = run_inverse(inverse_config, model, limits, rates, progress, profiles)
     histories = from_inverse_run(run, model, scenario.vehicle)
     histories['t'] = histories['t'] + start
     histories['final_time'] = histories['final_time'] + start

@@ -423,7 +423,7 @@ def load_run(path: str | os.PathLike[str]) -> list[ChildSpec]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point: ``python -m aeroassist_ros.ros.graph.supervisor RUN.yaml``; returns the exit code."""
+    """Entry point ``python -m aeroassist_ros.ros.graph.supervisor RUN.yaml``; the exit code."""
     from .. import runtime
 
     parser = argparse.ArgumentParser(prog='supervisor', description='Run and supervise nodes.')

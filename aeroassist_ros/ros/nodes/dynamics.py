@@ -5,7 +5,7 @@ The ``dynamics`` node: integrates the 6-DOF equations under the received control
 
 It loads the scenario (parameters ``scenario`` and ``overrides``; for an optimal scenario the
 problem comes from the plan on ``guidance/profile``, see
-:func:`~aeroassist_ros.ros.nodes.inverse.graph_problem`), builds the rigid-body model
+:func:`~aeroassist_ros.ros.problem.graph_problem`), builds the rigid-body model
 and the step integrator exactly as :func:`aeroassist_ros.core.inverse.run.run_inverse` does
 (:class:`~aeroassist_ros.core.inverse.run.StepIntegrator`: Runge-Kutta 4 with the scenario's
 substeps, on-off pulses integrated pulse by pulse), takes the trimmed initial state from
@@ -14,14 +14,17 @@ section 2 as its :class:`~aeroassist_ros.ros.lockstep.LockstepServer`. For each 
 
 1. publish ``state/vector`` (x_k, the pulses' impulse excess, k), stamp t_k, then ``/clock`` = t_k;
 2. while the inverse simulation computes, publish the other views of x_k: ``state/flight``
-   (every model output, heat rate, wall temperature), ``state/odometry``, ``state/navsat``;
+   (every model output, heat rate, wall temperature:
+   :class:`~aeroassist_ros.core.dynamics.outputs.FlightOutputs`), ``state/odometry``,
+   ``state/navsat``;
 3. wait for ``controls`` stamped t_k (a missing reply ends the run after
    ``lockstep.reply_timeout_s`` with an error naming the inverse simulation), then integrate
    to t_(k+1) = (k + 1) dt.
 
 The state at t_n (the end of the run) is published and gets no reply. Pacing: with
 ``lockstep.real_time_factor`` > 0 the steps follow the wall clock (settable while running).
-Progress is logged every ``progress_period_s`` of wall time.
+Progress is logged every ``progress_period_s`` of wall time. The run's steps are the methods of
+:class:`DynamicsRun`.
 
 Topics (see :mod:`.contract`):
 subscribes ``initial_state`` (latched), ``controls``; publishes ``/clock``,
@@ -43,19 +46,20 @@ from typing import Any
 import numpy as np
 
 from .. import convert
-from ..contract import control_names, FLIGHT_EXTRA_NAMES, STATE_VECTOR_NAMES
-from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main, stop_exit_code
-from .inverse import graph_problem
+from ..contract import control_names, STATE_VECTOR_NAMES
 from ..lockstep import LockstepServer, LockstepTimeout
-from ...core.numerics.compiled import compile_function
-from ...core.dynamics.common import BufferedFunction
-from ...core.inverse.run import StepIntegrator
+from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main, stop_exit_code
+from ..problem import graph_problem, GraphProblem
 from ...core.config.params import param
+from ...core.dynamics.outputs import FlightOutputs
+from ...core.inverse.run import StepIntegrator
 from ...core.mission.runner import build_model
 
-__all__ = ['DynamicsNodeConfig', 'StateViews', 'heating_function', 'main']
+__all__ = ['DynamicsNodeConfig', 'DynamicsRun', 'StateViews', 'main']
 
 NAME = 'dynamics'
+#: The views of a state published beside ``state/vector``, in order.
+VIEW_TOPICS = ('state/flight', 'state/odometry', 'state/navsat')
 
 
 @dataclasses.dataclass(frozen=True)
@@ -99,31 +103,16 @@ class StateViews:
     def __init__(self, model: Any, vehicle: Any) -> None:
         self.model = model
         self.vehicle = vehicle
-        self.names = [*model.output_names, *FLIGHT_EXTRA_NAMES]
-        # Compiled like the engine's functions: same numbers, a few times faster.
-        self._outputs = BufferedFunction(compile_function(model.outputs_function()))
-        self._heating = BufferedFunction(compile_function(heating_function(vehicle,
-                                                                           model.atmosphere)))
-        index = model.output_names.index
-        self._i = {name: index(name) for name in ('altitude', 'speed', 'latitude', 'longitude')}
+        self._flight_outputs = FlightOutputs(model, vehicle)
+        self.names = list(self._flight_outputs.names)
         self._earth_rate = model.earth.rotation_rate_rad_s
         self._flight = convert.joint_state_codec(self.names)
         self._odometry = convert.odometry_codec()
         self._navsat = convert.navsat_codec()
-        self._flight_values = np.zeros(len(self.names))
-        self._n_outputs = len(model.output_names)
 
     def messages(self, x: np.ndarray, t_ns: int) -> tuple[bytes, bytes, bytes]:
         """Serialize (state/flight, state/odometry, state/navsat) of state ``x``, stamped t_ns."""
-        y = self._outputs(x)
-        i = self._i
-        altitude = y[i['altitude']]
-        heat, wall = self._heating(altitude, y[i['speed']])
-        values = self._flight_values
-        values[:self._n_outputs] = y
-        values[self._n_outputs] = float(heat[0])
-        values[self._n_outputs + 1] = float(wall[0])
-        flight = self._flight.encode(t_ns, values)
+        flight = self._flight.encode(t_ns, self._flight_outputs(x))
         odometry = self._odometry.encode(t_ns, convert.odometry_values_of_state(
             x, earth_rate_rad_s=self._earth_rate))
         # NavSatFix: WGS-84 geodetic coordinates of the ECEF position (state/flight keeps the
@@ -133,26 +122,6 @@ class StateViews:
         return flight, odometry, navsat
 
 
-def heating_function(vehicle: Any, atmosphere: Any) -> Any:
-    """
-    ``casadi.Function`` (altitude [m], speed [m/s]) -> (heat rate [W/m^2], wall temperature [K]).
-
-    The symbolic twin of :func:`aeroassist_ros.core.mission.histories.heating_along` (same atmosphere,
-    Mach number floored at 1, Knudsen number, vehicle heating model): a few microseconds per
-    state where the numpy path takes a hundred; the two agree to about 1e-11 (a test checks).
-    """
-    import casadi as ca
-    altitude, speed = ca.SX.sym('altitude'), ca.SX.sym('speed')
-    props = atmosphere.properties(altitude)
-    aero = vehicle.aerodynamics
-    mach = ca.fmax(speed / props.speed_of_sound_m_s, 1.0)
-    knudsen = props.mean_free_path_m / aero.knudsen_reference_length_m
-    heat = aero.heat_rate_W_m2(props.density_kg_m3, speed, mach, knudsen, props.temperature_K)
-    return ca.Function('stagnation_heating', [altitude, speed],
-                       [heat, aero.wall_temperature_K(heat)], ['altitude', 'speed'],
-                       ['heat_rate', 'wall_temperature'])
-
-
 class _Timing:
     """Wall time spent in each part of the loop [s]."""
 
@@ -160,114 +129,186 @@ class _Timing:
         self.integrate = self.views = self.request = self.wait = 0.0
 
 
+class DynamicsRun:
+    """
+    One run of the dynamics node, in named steps (see the module docstring for the protocol).
+
+    :meth:`wait_initial_state`, then :meth:`run` (the lockstep: for each step
+    :meth:`_request`, :meth:`_report`, :meth:`_integrate`), then :meth:`finish`.
+
+    Parameters
+    ----------
+    gn
+        The graph node (parameters, publishers, status).
+    scenario
+        The loaded scenario (its name and vehicle).
+    problem
+        The inverse problem of the run (its step, duration, thrust mode, substeps).
+
+    """
+
+    def __init__(self, gn: GraphNode, scenario: Any, problem: GraphProblem) -> None:
+        self.gn = gn
+        self.scenario = scenario
+        self.problem = problem
+        config = problem.config
+        model = build_model(scenario.vehicle)
+        #: Step [s] and number of steps of the run.
+        self.dt = config.step_s
+        self.n_steps = int(round(config.duration_s / self.dt))
+        self.dt_ns = convert.nanoseconds_from_seconds(self.dt)
+        self.pulsed = config.controls.thrust_mode == 'pulses'
+        self.integrator = StepIntegrator.for_problem(config, model)
+        self.views = StateViews(model, scenario.vehicle)
+        self.controls = convert.joint_state_codec(control_names(config.controls.thrust_mode))
+        self.state_codec = convert.joint_state_codec(STATE_VECTOR_NAMES)
+        self.state_values = np.zeros(len(STATE_VECTOR_NAMES))
+        self.timing = _Timing()
+        #: The step reached (the last state published).
+        self.step = 0
+        self._started = 0.0
+        self._last_progress = 0.0
+
+    def wait_initial_state(self) -> np.ndarray | None:
+        """Wait for the trimmed state on ``initial_state``; its 14 states (None on a stop)."""
+        gn = self.gn
+        gn.log.info(f'{self.scenario.name}: waiting for initial_state from inverse_simulation')
+        initial = gn.wait_latched('initial_state', gn.config.initial_state_timeout_s,
+                                  'the trimmed initial state from inverse_simulation')
+        if initial is None:
+            return None
+        return convert.vector_from_joint_state(initial, STATE_VECTOR_NAMES,
+                                               'initial_state')[:14].copy()
+
+    def run(self, x: np.ndarray) -> None:
+        """Run the lockstep from state ``x`` until the end, a stop or a missing reply."""
+        from sensor_msgs.msg import JointState
+        gn, cfg = self.gn, self.gn.config
+        server = LockstepServer(gn.node, {'controls': JointState}, cfg.lockstep, stop=gn.stop,
+                                raw=True)
+        gn.params.on_change(lambda new: setattr(server, 'config', new.lockstep))
+        state_publisher = server.publisher('state/vector', JointState)
+        for topic in VIEW_TOPICS:
+            gn.publisher(topic)
+        recorders = cfg.recorder_subscribers
+        try:
+            server.start({state_publisher.topic_name: 1 + recorders,
+                          server.clock_publisher.topic_name: recorders})
+            gn.wait_for_readers(dict.fromkeys(VIEW_TOPICS, recorders))
+            gn.report('OK', f'running {self.n_steps} steps of {self.dt} s',
+                      scenario=self.scenario.name, steps=self.n_steps, step_s=self.dt,
+                      time_offset_s=self.problem.time_offset_s)
+            self.timing = _Timing()
+            self._started = time.perf_counter()
+            self._last_progress = time.monotonic()
+            for k in range(self.n_steps + 1):
+                self.step = k
+                self._request(server, state_publisher, k, x)
+                self._report(k)
+                if k == self.n_steps:
+                    break
+                x = self._integrate(server, k, x)
+                if x is None:
+                    break
+        except LockstepTimeout as error:
+            raise LockstepTimeout(f'inverse_simulation did not answer in time: {error}') from None
+        finally:
+            server.destroy()
+
+    def _request(self, server: LockstepServer, state_publisher: Any, k: int,
+                 x: np.ndarray) -> None:
+        """Publish ``state/vector`` and ``/clock`` of step k, then the views of its state."""
+        gn, timing = self.gn, self.timing
+        t_ns = k * self.dt_ns
+        gn.sim_time_s = k * self.dt
+        tick = time.perf_counter()
+        values = self.state_values
+        values[:14] = x
+        values[14] = self.integrator.impulse_excess_Ns
+        values[15] = k
+        server.request(t_ns, [(state_publisher, self.state_codec.encode(t_ns, values))])
+        gn.count('/clock')
+        gn.count('state/vector')
+        tock = time.perf_counter()
+        timing.request += tock - tick
+        for topic, msg in zip(VIEW_TOPICS, self.views.messages(x, t_ns)):
+            gn.publish(topic, msg)
+        timing.views += time.perf_counter() - tock
+
+    def _report(self, k: int) -> None:
+        """Log the progress every ``progress_period_s`` and the status when it is due."""
+        gn = self.gn
+        now = time.monotonic()
+        period = gn.config.progress_period_s
+        if period and now - self._last_progress >= period:
+            self._last_progress = now
+            gn.log.info(_progress_line(k, self.n_steps, self.dt,
+                                       time.perf_counter() - self._started))
+        if gn.status_due(now):
+            gn.report('OK', f'step {k} of {self.n_steps}', **self.values(k))
+
+    def _integrate(self, server: LockstepServer, k: int, x: np.ndarray) -> np.ndarray | None:
+        """Wait for the controls of step k and integrate to step k + 1 (None on a stop)."""
+        timing = self.timing
+        t = k * self.dt
+        tick = time.perf_counter()
+        replies = server.collect(k * self.dt_ns)
+        tock = time.perf_counter()
+        timing.wait += tock - tick
+        if replies is None:
+            return None
+        try:
+            _, reply = self.controls.values(replies['controls'], 'controls')
+        except ValueError as error:
+            raise ValueError(f'step {k} (t = {t:.3f} s): {error}') from None
+        x = self.integrator.step(x, reply[:4], t, reply[4] if self.pulsed else 0.0)
+        if not np.all(np.isfinite(x)):
+            bad = int(np.flatnonzero(~np.isfinite(x))[0])
+            raise FloatingPointError(
+                f'step {k + 1} (t = {t + self.dt:.3f} s): state/vector: the 6-DOF state '
+                f'integrated from step {k} is not finite: position[{bad}] '
+                f'({STATE_VECTOR_NAMES[bad]}) is {x[bad]!r}')
+        timing.integrate += time.perf_counter() - tock
+        return x
+
+    def values(self, k: int) -> dict[str, Any]:
+        """Status values at step k: sim and wall time, rates, time in each part of the loop."""
+        return _values(k, self.dt, time.perf_counter() - self._started, self.timing)
+
+    def finish(self) -> int:
+        """Set the node's final status after :meth:`run`; return the exit code."""
+        gn, k, n_steps, dt = self.gn, self.step, self.n_steps, self.dt
+        wall = time.perf_counter() - self._started
+        values = _values(k, dt, wall, self.timing)
+        gn.values.update(values)
+        if gn.stop.requested and k < n_steps:
+            gn.final = ('WARN', f'stopped by {gn.stop.signal_name} at step {k} of {n_steps} '
+                                f'(t = {k * dt:.3f} s)')
+            print(f'{NAME}: {gn.final[1]}', file=sys.stderr, flush=True)
+            return stop_exit_code(gn.stop)
+        gn.final = ('OK', f'finished: {n_steps} steps, {n_steps * dt:.3f} s simulated in '
+                          f'{wall:.2f} s ({values["steps_per_s"]:.0f} steps/s, real-time factor '
+                          f'{values["real_time_factor"]:.1f})')
+        gn.log.info(gn.final[1])
+        return EXIT_OK
+
+
 def _run(gn: GraphNode) -> int:
-    from sensor_msgs.msg import JointState
     scenario = gn.load_scenario()
-    cfg = gn.config
-    problem = graph_problem(gn, scenario, cfg.initial_state_timeout_s)
+    problem = graph_problem(gn, scenario, gn.config.initial_state_timeout_s)
     if problem is None:
-        gn.final = ('OK', f'stopped by {gn.stop.signal_name} before the run started')
-        return stop_exit_code(gn.stop)
-    config = problem.config
-    model = build_model(scenario.vehicle)
-    dt = config.step_s
-    n_steps = int(round(config.duration_s / dt))
-    dt_ns = convert.nanoseconds_from_seconds(dt)
-    pulsed = config.controls.thrust_mode == 'pulses'
-    integrator = StepIntegrator.for_problem(config, model)
-    views = StateViews(model, scenario.vehicle)
-    controls = convert.joint_state_codec(control_names(config.controls.thrust_mode))
-    state_codec = convert.joint_state_codec(STATE_VECTOR_NAMES)
-    state_values = np.zeros(len(STATE_VECTOR_NAMES))
+        return _stopped_before_the_run(gn)
+    run = DynamicsRun(gn, scenario, problem)
+    x0 = run.wait_initial_state()
+    if x0 is None:
+        return _stopped_before_the_run(gn)
+    run.run(x0)
+    return run.finish()
 
-    gn.log.info(f'{scenario.name}: waiting for initial_state from inverse_simulation')
-    initial = gn.wait_latched('initial_state', cfg.initial_state_timeout_s,
-                              'the trimmed initial state from inverse_simulation')
-    if initial is None:
-        gn.final = ('OK', f'stopped by {gn.stop.signal_name} before the run started')
-        return stop_exit_code(gn.stop)
-    x = convert.vector_from_joint_state(initial, STATE_VECTOR_NAMES, 'initial_state')[:14].copy()
 
-    server = LockstepServer(gn.node, {'controls': JointState}, cfg.lockstep, stop=gn.stop,
-                            raw=True)
-    gn.params.on_change(lambda new: setattr(server, 'config', new.lockstep))
-    state_publisher = server.publisher('state/vector', JointState)
-    for topic in ('state/flight', 'state/odometry', 'state/navsat'):
-        gn.publisher(topic)
-    recorders = cfg.recorder_subscribers
-    try:
-        server.start({state_publisher.topic_name: 1 + recorders,
-                      server.clock_publisher.topic_name: recorders})
-        gn.wait_for_readers({'state/flight': recorders, 'state/odometry': recorders,
-                             'state/navsat': recorders})
-        gn.report('OK', f'running {n_steps} steps of {dt} s', scenario=scenario.name,
-                  steps=n_steps, step_s=dt, time_offset_s=problem.time_offset_s)
-        timing = _Timing()
-        started = time.perf_counter()
-        last_progress = time.monotonic()
-        k = 0
-        for k in range(n_steps + 1):
-            t = k * dt
-            t_ns = k * dt_ns
-            gn.sim_time_s = t
-            tick = time.perf_counter()
-            state_values[:14] = x
-            state_values[14] = integrator.impulse_excess_Ns
-            state_values[15] = k
-            server.request(t_ns, [(state_publisher, state_codec.encode(t_ns, state_values))])
-            gn.count('/clock')
-            gn.count('state/vector')
-            tock = time.perf_counter()
-            timing.request += tock - tick
-            for topic, msg in zip(('state/flight', 'state/odometry', 'state/navsat'),
-                                  views.messages(x, t_ns)):
-                gn.publish(topic, msg)
-            tick = time.perf_counter()
-            timing.views += tick - tock
-            now = time.monotonic()
-            if gn.config.progress_period_s and now - last_progress >= gn.config.progress_period_s:
-                last_progress = now
-                gn.log.info(_progress_line(k, n_steps, dt, time.perf_counter() - started))
-            if now - gn._last_status >= gn.config.status_period_s:
-                gn.report('OK', f'step {k} of {n_steps}',
-                          **_values(k, dt, time.perf_counter() - started, timing))
-            if k == n_steps:
-                break
-            tick = time.perf_counter()
-            replies = server.collect(t_ns)
-            tock = time.perf_counter()
-            timing.wait += tock - tick
-            if replies is None:
-                break
-            try:
-                _, reply = controls.values(replies['controls'], 'controls')
-            except ValueError as error:
-                raise ValueError(f'step {k} (t = {t:.3f} s): {error}') from None
-            x = integrator.step(x, reply[:4], t, reply[4] if pulsed else 0.0)
-            if not np.all(np.isfinite(x)):
-                bad = int(np.flatnonzero(~np.isfinite(x))[0])
-                raise FloatingPointError(
-                    f'step {k + 1} (t = {t + dt:.3f} s): state/vector: the 6-DOF state '
-                    f'integrated from step {k} is not finite: position[{bad}] '
-                    f'({STATE_VECTOR_NAMES[bad]}) is {x[bad]!r}')
-            timing.integrate += time.perf_counter() - tock
-    except LockstepTimeout as error:
-        raise LockstepTimeout(f'inverse_simulation did not answer in time: {error}') from None
-    finally:
-        server.destroy()
-    wall = time.perf_counter() - started
-    values = _values(k, dt, wall, timing)
-    gn.values.update(values)
-    if gn.stop.requested and k < n_steps:
-        gn.final = ('WARN', f'stopped by {gn.stop.signal_name} at step {k} of {n_steps} '
-                            f'(t = {k * dt:.3f} s)')
-        print(f'{NAME}: {gn.final[1]}', file=sys.stderr, flush=True)
-        return stop_exit_code(gn.stop)
-    gn.final = ('OK', f'finished: {n_steps} steps, {n_steps * dt:.3f} s simulated in '
-                      f'{wall:.2f} s ({values["steps_per_s"]:.0f} steps/s, real-time factor '
-                      f'{values["real_time_factor"]:.1f})')
-    gn.log.info(gn.final[1])
-    return EXIT_OK
+def _stopped_before_the_run(gn: GraphNode) -> int:
+    gn.final = ('OK', f'stopped by {gn.stop.signal_name} before the run started')
+    return stop_exit_code(gn.stop)
 
 
 def _progress_line(k: int, n_steps: int, dt: float, wall_s: float) -> str:

@@ -4,8 +4,9 @@
 The ``inverse_simulation`` node: for each state, the controls of the next step.
 
 It loads the scenario (parameters ``scenario`` and ``overrides``; an optimal scenario's
-problem is derived from the plan on ``guidance/profile`` by :func:`graph_problem`, as the core's
-``run_optimal_scenario`` derives it) and builds its core objects exactly as
+problem is derived from the plan on ``guidance/profile`` by
+:func:`~aeroassist_ros.ros.problem.graph_problem`, as the core's ``run_optimal_scenario``
+derives it) and builds its core objects exactly as
 :func:`aeroassist_ros.core.inverse.run.run_inverse` does: the rigid-body model, the
 :class:`~aeroassist_ros.core.inverse.engine.InverseSimulation` (with the samples of
 ``guidance/profile`` for the outputs whose law is ``profile``, i.e. the planner's), the trimmed
@@ -39,18 +40,17 @@ from typing import Any
 import numpy as np
 
 from .. import convert
-from ..contract import control_names, plan_from_joints, SATURATION_LIMITS, STATE_VECTOR_NAMES
-from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main
+from ..contract import control_names, SATURATION_LIMITS, STATE_VECTOR_NAMES
 from ..lockstep import LockstepClient, LockstepError
+from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main
+from ..problem import graph_problem
+from ...core.config.params import param
 from ...core.dynamics.common import BufferedFunction
-from ...core.inverse.config import InverseConfig
 from ...core.inverse.engine import InverseSimulation, StepResult
 from ...core.inverse.run import StepIntegrator, trimmed_engine
-from ...core.config.params import param
 from ...core.mission.runner import build_model, surface_limits
 
-__all__ = ['InverseNodeConfig', 'InverseResponder', 'GraphProblem', 'graph_problem',
-           'plan_of_profile', 'state_message', 'main']
+__all__ = ['InverseNodeConfig', 'InverseResponder', 'state_message', 'main']
 
 NAME = 'inverse_simulation'
 
@@ -142,6 +142,8 @@ class InverseResponder:
         self.control_names = list(control_names(config.controls.thrust_mode))
         self.u = np.array(u0, dtype=float)
         self.next_step = 0
+        #: Sim time of the step just answered [s].
+        self.t_s = 0.0
         self.done = False
         self.engine_time_s = 0.0
         self.last: StepResult | None = None
@@ -207,7 +209,7 @@ class InverseResponder:
         self.u = result.u
         self.last = result
         self.next_step = k + 1
-        self._t = t
+        self.t_s = t
         self.t_ns = stamp_ns
         for name in result.saturated:
             if name in self.saturation:
@@ -248,7 +250,7 @@ class InverseResponder:
         """Serialize the ``guidance/commands`` of the step just answered, stamped like it."""
         result = self.last
         assert result is not None
-        self._times[0] = self._t
+        self._times[0] = self.t_s
         laws = self.engine.desired(self._times)
         desired = [float(laws[name][0]) for name in self.engine.law_names]
         if self._roll_law is not None:
@@ -271,59 +273,6 @@ class _Speculation:
     result: StepResult
     #: The engine's state before the step (to take it back).
     before: dict[str, Any]
-
-
-@dataclasses.dataclass(frozen=True)
-class GraphProblem:
-    """The inverse problem a graph node runs, and where its sim time 0 is."""
-
-    #: The declared problem (for an optimal scenario: the plan's window, as the core builds it).
-    config: InverseConfig
-    #: Samples of the outputs whose law is ``profile`` (None when there are none).
-    profiles: dict[str, tuple[np.ndarray, np.ndarray]] | None
-    #: Time of sim time 0 on the scenario's own axis [s] (optimal: the window start).
-    time_offset_s: float = 0.0
-
-
-def plan_of_profile(msg: Any) -> dict[str, np.ndarray]:
-    """Rebuild the planner's profile arrays (plan keys) from an optimal ``guidance/profile``."""
-    series = convert.profile_from_joint_trajectory(msg)
-    return plan_from_joints({joint: s.values for joint, s in series.items()})
-
-
-def graph_problem(gn: GraphNode, scenario: Any, timeout_s: float) -> GraphProblem | None:
-    """
-    Build the problem of a scenario for the inverse and dynamics nodes (None on a stop).
-
-    Inverse scenarios: their declared problem (waiting for ``guidance/profile`` only when an
-    output follows a ``profile`` law). Optimal scenarios: the planner's profiles from
-    ``guidance/profile``, then the window, the problem and the profile samples through the
-    same core functions, in the same order, as
-    :func:`aeroassist_ros.core.mission.optimal.run_optimal_scenario`.
-    """
-    if scenario.kind == 'inverse':
-        config = scenario.config.inverse
-        laws = [n for n in config.outputs.active() if n != 'roll_rate_law'
-                and getattr(config.outputs, n).law == 'profile']
-        if not laws:
-            return GraphProblem(config, None)
-        msg = gn.wait_latched('guidance/profile', timeout_s, f'the profiles of {laws}')
-        if msg is None:
-            return None
-        series = convert.profile_from_joint_trajectory(msg)
-        missing = [n for n in laws if n not in series]
-        if missing:
-            raise ValueError(f'guidance/profile lacks {missing} (has {list(series)})')
-        return GraphProblem(config, {n: (s.t_s, s.values) for n, s in series.items()})
-    from ...core.mission.optimal import inverse_config_for_plan, plan_profiles, window_of
-    msg = gn.wait_latched('guidance/profile', timeout_s, 'the plan of trajectory_planner')
-    if msg is None:
-        return None
-    plan = plan_of_profile(msg)
-    settings = scenario.config.inverse
-    start, end = window_of(plan, settings.window_dynamic_pressure_Pa)
-    config = inverse_config_for_plan(settings, plan, start, end)
-    return GraphProblem(config, plan_profiles(plan, start, end), start)
 
 
 def _run(gn: GraphNode) -> int:
@@ -354,9 +303,9 @@ def _run(gn: GraphNode) -> int:
 
     def after_reply(request: Any, reply: Any) -> None:
         gn.count('controls')
-        gn.sim_time_s = responder._t
+        gn.sim_time_s = responder.t_s
         gn.publish('guidance/commands', responder.commands())
-        if time.monotonic() - gn._last_status >= gn.config.status_period_s:
+        if gn.status_due():
             level, message, values = _progress(responder)
             gn.report(level, message, **values)
         if responder.speculation_given_up and not warned:

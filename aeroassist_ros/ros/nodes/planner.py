@@ -37,10 +37,10 @@ import numpy as np
 from .. import convert
 from ..contract import plan_to_joints
 from ..node import EXIT_OK, GraphNode, GraphNodeConfig, main as node_main
+from ...core.config.params import param
 from ...core.earth.frames import DEFAULT_EARTH
 from ...core.inverse.config import InverseConfig
 from ...core.inverse.laws import evaluate
-from ...core.config.params import param
 
 __all__ = ['PlannerNodeConfig', 'prescribed_profile', 'plan_profile', 'planned_path', 'main']
 
