@@ -53,6 +53,7 @@ import threading
 import time
 from typing import Any, IO
 
+from .results import conclude, GraphRunError
 from .supervisor import ChildSpec, ReadySpec, RunResult, Supervisor, SupervisorConfig
 from ..contract import NODES, recorded_topics
 from ..isolation import claim_run, DomainBusy, lock_file
@@ -94,25 +95,6 @@ class GraphConfig(Config):
     stop_timeout_s: float = param(
         10.0, unit='s', minimum=0.1, maximum=600.0,
         description='Wait after each stop signal (SIGINT, then SIGTERM) before the next one')
-
-
-class GraphRunError(SystemExit):
-    """
-    The graph run did not finish; the message names the node and the reason.
-
-    A ``SystemExit``, so that ``aeroassist run`` exits with :attr:`exit_code` (1, or 128 + the
-    signal for a run stopped by SIGINT or SIGTERM) without a traceback; the message is printed
-    on stderr when the error is raised.
-    """
-
-    def __init__(self, message: str, exit_code: int = 1) -> None:
-        super().__init__(exit_code)
-        self.message = message
-        self.exit_code = exit_code
-        print(message, file=sys.stderr, flush=True)
-
-    def __str__(self) -> str:
-        return self.message
 
 
 def split_overrides(overrides: Sequence[str] | None
@@ -448,9 +430,9 @@ def _run_claimed(loaded: Scenario, name: str, out_dir: Path, scenario_items: lis
         except OSError as error:  # a full disk: the log's end is lost, the run's result is not
             sink.log_error = sink.log_error or error
     say(f'run {"finished" if result.ok else "ended"}: {result.reason}; reading the bag')
-    return _conclude(loaded, out_dir, bag_dir, result, stopped_by, started, sink,
-                     write_histories, write_summary, list(overrides or []),
-                     {'ros_domain_id': claim.domain, 'namespace': namespace or '/'})
+    return conclude(loaded, out_dir, bag_dir, result, stopped_by, started, sink,
+                    write_histories, write_summary, list(overrides or []),
+                    {'ros_domain_id': claim.domain, 'namespace': namespace or '/'})
 
 
 def _supervise(children: list[ChildSpec], config: SupervisorConfig, sink: _Sink,
@@ -484,156 +466,3 @@ def _supervise(children: list[ChildSpec], config: SupervisorConfig, sink: _Sink,
         for signum, handler in previous.items():
             signal.signal(signum, handler)
     return result, stop.signal_name
-
-
-def _node_report(result: RunResult, statuses: Mapping[str, Any]) -> dict[str, Any]:
-    nodes: dict[str, Any] = {}
-    for child in result.children:
-        status = statuses.get(child.name)
-        entry: dict[str, Any] = {'exit': child.describe(), 'returncode': child.returncode,
-                                 'peak_rss_MB': round(child.peak_rss_bytes / 2**20, 1)}
-        if status is not None:
-            entry.update(level=status.level, message=status.message)
-        nodes[child.name] = entry
-    return nodes
-
-
-def _number(status: Any, key: str) -> float | None:
-    try:
-        return float(status.values[key]) if status is not None else None
-    except (KeyError, ValueError):
-        return None
-
-
-def _optimal_problem(scenario: Scenario, profile: Mapping[str, Any]
-                     ) -> tuple[Any, float, dict[str, Any]]:
-    """Rebuild the inverse problem, window start and plan of an optimal run from its profile."""
-    from ...core.mission.optimal import inverse_config_for_plan, window_of
-    from ..contract import plan_from_joints
-    if not profile:
-        raise GraphRunError(f'aeroassist run: {scenario.name}: the bag has no guidance/profile '
-                            '(the planner did not publish its plan)')
-    plan = plan_from_joints(profile)
-    settings = scenario.config.inverse
-    start, end = window_of(plan, settings.window_dynamic_pressure_Pa)
-    return inverse_config_for_plan(settings, plan, start, end), start, plan
-
-
-def _optimal_summary(inner: dict[str, Any], planner: Any, start: float, config: Any,
-                     histories: dict[str, Any], scenario: Scenario) -> dict[str, Any]:
-    """
-    Lay the summary of an optimal run out as the core-only one (``run_optimal_scenario``).
-
-    The planner's summary (from its status), updated with the inverse simulation's figures
-    of the pass and the graph's keys.
-    """
-    import json
-    from ...core.mission.optimal import pass_summary
-    plan = json.loads(planner.values['plan_summary']) if planner is not None and \
-        'plan_summary' in planner.values else {}
-    summary = {**inner, **plan}
-    summary.update({key: inner[key] for key in (
-        'scenario', 'max_tracking_error', 'steps', 'sim_time_s', 'wall_time_s', 'mode', 'kind',
-        'description', 'engine_time_s', 'engine_steps_per_s', 'paper', 'bag', 'bag_messages',
-        'bag_complete', 'real_time_factor', 'lockstep_steps_per_s', 'completed', 'run',
-        'nodes', 'thrust_mode', 'step_s', 'outputs', 'redundancy')})
-    summary.update({key: inner[key] for key in ('ros_domain_id', 'namespace') if key in inner})
-    summary['inverse'] = pass_summary(inner, start, config.duration_s,
-                                      scenario.config.inverse.window_dynamic_pressure_Pa,
-                                      histories['final_state'])
-    if not plan:
-        summary['plan'] = 'the planner status carried no plan summary'
-    return summary
-
-
-def _conclude(scenario: Scenario, out_dir: Path, bag_dir: Path, result: RunResult,
-              stopped_by: str | None, started: float, sink: _Sink, write_histories: Any,
-              write_summary: Any, overrides: list[str],
-              where: Mapping[str, Any] | None = None) -> dict[str, Any]:
-    from ...analysis.histories import read_graph_bag
-    from ...core.mission.summary import summarize
-
-    failure = None if result.ok else f'the graph run failed: {result.reason}'
-    recorder_error = sink.last_error_of('recorder') if 'recorder' in result.reason else None
-    if failure and recorder_error:
-        failure += f' ({recorder_error})'
-    if not bag_dir.is_dir():
-        raise GraphRunError(f'aeroassist run: {failure or result.reason}; no bag was written '
-                            f'(see {out_dir / "graph.log"})')
-    try:
-        graph_bag = read_graph_bag(bag_dir, str((where or {}).get('namespace', '')))
-    except ValueError as error:
-        raise GraphRunError(f'aeroassist run: {failure or "the run gave no steps"}; the bag '
-                            f'{bag_dir} has no usable steps ({error}); see '
-                            f'{out_dir / "graph.log"}') from None
-    histories = graph_bag.histories
-    statuses = graph_bag.statuses
-    dynamics = statuses.get('dynamics')
-    inverse = statuses.get('inverse_simulation')
-    if scenario.kind == 'inverse':
-        config, start = scenario.config.inverse, 0.0
-    else:
-        config, start, plan = _optimal_problem(scenario, graph_bag.profile)
-        histories['t'] = histories['t'] + start
-        histories['final_time'] = histories['final_time'] + start
-        for key, values in plan.items():  # the plan, as the core-only run keeps it
-            histories[f'plan/{key}'] = values
-    steps_expected = int(round(config.duration_s / config.step_s))
-    completed = result.ok and histories['t'].size == steps_expected
-    engine_time = _number(inverse, 'engine_time_s') or 0.0
-    paper = scenario.config.paper
-    extra = {
-        'mode': 'graph',
-        'kind': scenario.kind,
-        'description': scenario.config.description,
-        'outputs': list(config.outputs.active()),
-        'redundancy': config.redundancy,
-        'thrust_mode': config.controls.thrust_mode,
-        'step_s': config.step_s,
-        'engine_time_s': engine_time,
-        'engine_steps_per_s': histories['t'].size / engine_time if engine_time else 0.0,
-        'paper': paper.as_summary(),
-        'bag': str(bag_dir),
-        'bag_messages': sum(graph_bag.counts.values()),
-        'bag_complete': graph_bag.complete,
-        'real_time_factor': _number(dynamics, 'real_time_factor') or 0.0,
-        'lockstep_steps_per_s': _number(dynamics, 'steps_per_s') or 0.0,
-        'completed': completed,
-        'run': result.reason,
-        'nodes': _node_report(result, statuses),
-        **(where or {}),
-    }
-    summary = summarize(histories, scenario.name, wall_time_s=time.perf_counter() - started,
-                        vehicle=scenario.vehicle, saturation=graph_bag.saturation,
-                        step_s=config.step_s, extra=extra)
-    if scenario.kind != 'inverse':
-        summary = _optimal_summary(summary, statuses.get('trajectory_planner'), start, config,
-                                   histories, scenario)
-    summary['overrides'] = overrides
-    unwritten = []
-    for path, write in ((out_dir / 'histories.npz', write_histories),
-                        (out_dir / 'summary.json', write_summary)):
-        try:
-            write(path, summary if path.suffix == '.json' else histories)
-        except OSError as error:  # a full disk: no partial file, and say so
-            path.unlink(missing_ok=True)
-            unwritten.append(f'{path.name} ({error.strerror or error})')
-    if sink.log_error is not None:
-        unwritten.append(f'the end of graph.log ({sink.log_error.strerror or sink.log_error})')
-    if completed and not unwritten:
-        return summary
-    done = f'{histories["t"].size} of {steps_expected} steps'
-    errors = [f'{n}: {s.message}' for n, s in statuses.items() if s.level == 'ERROR']
-    detail = f' ({"; ".join(errors)})' if errors else ''
-    outputs = (f'could not write {", ".join(unwritten)} in {out_dir}' if unwritten else
-               f'summary and histories of the steps done in {out_dir}')
-    readable = (f'the bag {bag_dir} is closed and readable ({extra["bag_messages"]} messages, '
-                f'{done}); {outputs}')
-    if completed:
-        raise GraphRunError(f'aeroassist run: the run finished but {outputs}; the bag {bag_dir} '
-                            'is closed and readable')
-    if stopped_by is not None:
-        code = 128 + int(getattr(signal, stopped_by, signal.SIGTERM))
-        raise GraphRunError(f'aeroassist run: stopped by {stopped_by}; {readable}', code)
-    reason = failure or f'the run ended early: {result.reason}'
-    raise GraphRunError(f'aeroassist run: {reason}{detail}; {readable}')
