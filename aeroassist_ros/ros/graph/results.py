@@ -63,7 +63,7 @@ def node_report(result: RunResult, statuses: Mapping[str, Any]) -> dict[str, Any
 
 
 def status_number(status: Any, key: str) -> float | None:
-    """The value ``key`` of a node's last status as a number (None if absent or not one)."""
+    """Return the value ``key`` of a node's last status as a number (None: absent or not one)."""
     try:
         return float(status.values[key]) if status is not None else None
     except (KeyError, ValueError):
