@@ -463,7 +463,7 @@ convert.joint_state_codec = joint_state_codec
     # The recorder's disk fills after 400 kB (partial write, then ENOSPC).
     'disk_full': ('recorder', """
 import errno, os
-from aeroassist_ros.ros import recorder as _rec
+from aeroassist_ros.bags import writer as _rec
 class _SmallDisk:
     def __init__(self, raw):
         self._raw, self.room = raw, 400_000
@@ -690,9 +690,8 @@ def test_the_contract_names_what_the_analysis_reads():
 
 def test_the_compiled_heating_equals_the_core_heating():
     from aeroassist_ros.core.dynamics.common import BufferedFunction
-    from aeroassist_ros.core.mission.histories import heating_along
+    from aeroassist_ros.core.dynamics.outputs import heating_along, heating_function
     from aeroassist_ros.core.mission.model import build_model
-    from aeroassist_ros.ros.nodes.dynamics import heating_function
 
     scenario = load_scenario('case1')
     model = build_model(scenario.vehicle)
@@ -809,7 +808,7 @@ def test_the_nodes_the_launch_file_describes_run_the_graph(monkeypatch, tmp_path
     SIGINT the others get. The run must finish and leave a complete bag of every step.
     """
     import importlib.util
-    from aeroassist_ros.ros.nodes.recorder import dump_yaml
+    from aeroassist_ros.bags.writer import dump_yaml
     _stub_launch(monkeypatch)
     monkeypatch.delenv('FASTDDS_DEFAULT_PROFILES_FILE', raising=False)
     monkeypatch.delenv('FASTRTPS_DEFAULT_PROFILES_FILE', raising=False)
@@ -860,8 +859,8 @@ def test_the_nodes_the_launch_file_describes_run_the_graph(monkeypatch, tmp_path
 def test_an_optimal_plan_crosses_the_wire_bit_for_bit():
     """The plan the planner node publishes is the plan the other nodes rebuild, exactly."""
     from aeroassist_ros.ros.convert import joint_trajectory_from_profile
-    from aeroassist_ros.ros.nodes.inverse import plan_of_profile
     from aeroassist_ros.ros.nodes.planner import plan_profile
+    from aeroassist_ros.ros.problem import plan_of_profile
     from rclpy.serialization import deserialize_message, serialize_message
     from trajectory_msgs.msg import JointTrajectory
 

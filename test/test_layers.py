@@ -8,8 +8,9 @@ functions; those under ``if TYPE_CHECKING:`` are only for the type checker and a
 
 - no import circle between the package's modules;
 - the layers: ``core`` imports nothing of the package outside ``core``; ``bags`` (bags without
-  ROS) imports neither ``ros``, ``analysis`` nor any ROS module; ``analysis`` imports neither
-  ``ros`` nor any ROS module; the commands and the CLI sit on top;
+  ROS) imports neither ``ros``, ``analysis`` nor any ROS module (it may look message
+  definitions up in the ament index, a file layout: ``ament_index_python``); ``analysis``
+  imports neither ``ros`` nor any ROS module; the commands and the CLI sit on top;
 - no node imports another node (``ros/nodes/*``);
 - no private name (``_x``) imported from another module;
 - no module over 600 lines without a paragraph ``Why one module:`` in its docstring.
@@ -36,8 +37,8 @@ FORBIDDEN = {
     'bags': ('ros', 'analysis', 'commands', 'cli'),
     'analysis': ('ros', 'commands', 'cli'),
 }
-#: Layers that must not import ROS modules.
-WITHOUT_ROS = ('core', 'bags', 'analysis')
+#: Layers that must not import ROS modules, and the ones each may use all the same.
+WITHOUT_ROS = {'core': (), 'bags': ('ament_index_python',), 'analysis': ()}
 LONG_MODULE_LINES = 600
 
 
@@ -171,7 +172,7 @@ def layer_violations(sources: Mapping[str, str]) -> list[str]:
             if top == PACKAGE and _layer(target) in FORBIDDEN.get(layer, ()):
                 problems.append(f'{module} imports {target} (layer {layer} must not import '
                                 f'{_layer(target)})')
-            if layer in WITHOUT_ROS and top in ROS_MODULES:
+            if layer in WITHOUT_ROS and top in ROS_MODULES and top not in WITHOUT_ROS[layer]:
                 problems.append(f'{module} imports the ROS module {target}')
             if (module.startswith(f'{PACKAGE}.ros.nodes.')
                     and target.startswith(f'{PACKAGE}.ros.nodes.') and target != module):

@@ -134,8 +134,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                         metavar='KEY=VALUE', help='override applied to every scenario')
     parser.add_argument('--quiet', action='store_true')
     args = parser.parse_args(argv)
-    from ..core.inverse import InverseError
     from ..core.config.params import ConfigError
+    from ..core.inverse import InverseError
     try:
         files = make_gallery(args.out, args.scenarios, args.work,
                              [f.strip() for f in args.formats.split(',') if f.strip()],

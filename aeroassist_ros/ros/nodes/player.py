@@ -108,9 +108,9 @@ class Player:
                  topics: Sequence[str] | None = None, stop: Any = None) -> None:
         from rosgraph_msgs.msg import Clock
 
-        from ...bags.reader import BagReader
-        from .recorder import message_class
+        from ..messages import message_class
         from ..runtime import StopRequest
+        from ...bags.reader import BagReader
 
         self.node = node
         self.config = config or PlayerConfig()
