@@ -41,8 +41,9 @@ from .derived import (freestream_temperature_K, lift_to_drag_from_motion,
                       max_lift_to_drag_along, model_lift_to_drag)
 from .loading import find_runs, LoadedRun, read_bag, read_plan, read_run
 from .series import AnalysisError, Series
+from ..core.dynamics.outputs import heating_along
 from ..core.dynamics.rigid_body import RIGID_BODY_STATES
-from ..core.mission.histories import heating_along, output_unit, units_of
+from ..core.mission.histories import output_unit, units_of
 from ..core.models.atmosphere import build_atmosphere
 from ..core.models.interfaces import AtmosphereModel, ControlDeflections
 

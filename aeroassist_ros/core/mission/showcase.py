@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .histories import heating_along
+from ..dynamics.outputs import heating_along
 from ..dynamics.point_mass import point_mass_state, PointMassModel
 from ..dynamics.propagation import altitude_crossing, apoapsis, propagate, PropagatorConfig
 from ..earth.frames import DEFAULT_EARTH
