@@ -1,4 +1,4 @@
-# Aeroassisted plane change planner (aeroassist_ros/core/planner/problems/plane_change.py).
+# Aeroassisted plane change planner (aeroassist_ros/core/planner/problems/plane_change/).
 # Every key is declared, with unit, range and meaning, in PlaneChangeConfig; absent keys take
 # those defaults. SI units unless the key names another (deg, W/cm^2). Override on the command
 # line with `aeroassist plan --delta-i-deg X --set KEY=VALUE` (dotted keys, e.g.
