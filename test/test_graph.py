@@ -52,14 +52,20 @@ def _aeroassist(*args, env=None, timeout=240):
 
 @pytest.fixture(scope='module')
 def runs(tmp_path_factory):
-    """Graph and core-only runs of case1 and case1_onoff (20 s), shared by the tests."""
+    """
+    Graph and core-only runs of case1 and case1_onoff (20 s), shared by the tests.
+
+    case1_onoff flies a 5 % denser atmosphere (the scenario key ``atmosphere``), so that its
+    graph run equals its core-only run only if every node builds the scenario's atmosphere.
+    """
     out = {}
+    overrides = {'case1': [SHORT], 'case1_onoff': [SHORT, 'atmosphere.density_scale=1.05']}
     for name in ('case1', 'case1_onoff'):
         base = tmp_path_factory.mktemp(name)
-        graph = _aeroassist('run', name, '--set', SHORT, '--out', str(base / 'graph'),
-                            '--quiet')
+        sets = [arg for item in overrides[name] for arg in ('--set', item)]
+        graph = _aeroassist('run', name, *sets, '--out', str(base / 'graph'), '--quiet')
         assert graph.returncode == 0, graph.stdout + graph.stderr
-        run_scenario(name, base / 'core', [SHORT])
+        run_scenario(name, base / 'core', overrides[name])
         out[name] = base
     return out
 

@@ -152,7 +152,7 @@ class DynamicsRun:
         self.scenario = scenario
         self.problem = problem
         config = problem.config
-        model = build_model(scenario.vehicle)
+        model = build_model(scenario.vehicle, scenario.atmosphere)
         #: Step [s] and number of steps of the run.
         self.dt = config.step_s
         self.n_steps = int(round(config.duration_s / self.dt))

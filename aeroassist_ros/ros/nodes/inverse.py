@@ -287,7 +287,7 @@ def _run(gn: GraphNode) -> int:
         return EXIT_OK
     config, profiles = problem.config, problem.profiles
     started = time.perf_counter()
-    model = build_model(scenario.vehicle)
+    model = build_model(scenario.vehicle, scenario.atmosphere)
     limits, rates = surface_limits(scenario.vehicle)
     engine, x0, u0 = trimmed_engine(config, model, limits, rates, profiles)
     build_time = time.perf_counter() - started

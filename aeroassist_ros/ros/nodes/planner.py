@@ -126,8 +126,8 @@ def _run(gn: GraphNode) -> int:
         config = scenario.config
         gn.log.info(f'{scenario.name}: solving the plane change of '
                     f'{config.planner.delta_i_deg:g} deg')
-        plan = PlaneChangePlanner(config.planner, scenario.vehicle).solve(
-            config.planner.delta_i_deg)
+        plan = PlaneChangePlanner(config.planner, scenario.vehicle,
+                                  scenario.atmosphere).solve(config.planner.delta_i_deg)
         start, end = window_of(plan.profiles, config.inverse.window_dynamic_pressure_Pa)
         profile = plan_profile(plan.profiles)
         path = planned_path(plan, DEFAULT_EARTH.radius_m)
