@@ -27,7 +27,6 @@ Fixtures:
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-import fcntl
 import os
 from pathlib import Path
 import shutil
@@ -39,6 +38,7 @@ import time
 from typing import Any, IO
 import zlib
 
+from aeroassist_ros.ros.isolation import lock_domain
 import numpy as np
 import pytest
 
@@ -66,22 +66,11 @@ _TEST_DOMAINS = _test_domains()
 _session: dict[str, Any] = {}
 
 
-def _lock_domain(domain: int) -> IO[str] | None:
-    """Take the lock file of a ROS domain id (None if another test session holds it)."""
-    lock = open(Path(tempfile.gettempdir()) / f'aeroassist_ros-domain-{domain}.lock', 'w')
-    try:
-        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError:
-        lock.close()
-        return None
-    return lock
-
-
 def _reserve_domain_id() -> int:
     start = os.getpid() % len(_TEST_DOMAINS)
     for offset in range(len(_TEST_DOMAINS)):
         domain = _TEST_DOMAINS[(start + offset) % len(_TEST_DOMAINS)]
-        lock = _lock_domain(domain)
+        lock = lock_domain(domain)
         if lock is not None:
             _session['domain_lock'] = lock  # held for the whole session
             return domain
@@ -98,7 +87,7 @@ def private_domain():
     for domain in order:
         if domain == taken:
             continue
-        lock = _lock_domain(domain)
+        lock = lock_domain(domain)
         if lock is None:
             continue
         yield {'ROS_DOMAIN_ID': str(domain)}
