@@ -21,7 +21,7 @@ from aeroassist_ros.core.earth import orbits as orb
 from aeroassist_ros.core.models.interfaces import (AeroCoefficients, AerodynamicModel,
                                                    AtmosphereModel, AtmosphereProperties,
                                                    ControlDeflections)
-from aeroassist_ros.core.models.vehicle import MassProperties, Propulsion
+from aeroassist_ros.core.models.vehicle_config import MassProperties, Propulsion
 from aeroassist_ros.core.numerics.ops import ops_for
 import casadi as ca
 import numpy as np

@@ -15,7 +15,7 @@ from aeroassist_ros.core.dynamics.propagation import (altitude_crossing, apoapsi
 from aeroassist_ros.core.earth import attitude as att
 from aeroassist_ros.core.earth import frames as fr
 from aeroassist_ros.core.earth import orbits as orb
-from aeroassist_ros.core.models.vehicle import MassProperties, Propulsion
+from aeroassist_ros.core.models.vehicle_config import MassProperties, Propulsion
 import casadi as ca
 import numpy as np
 import pytest

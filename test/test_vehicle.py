@@ -7,8 +7,9 @@ from pathlib import Path
 
 from aeroassist_ros.core.config.params import ConfigError, load_yaml
 from aeroassist_ros.core.models.interfaces import AerodynamicModel
-from aeroassist_ros.core.models.vehicle import (load_vehicle, load_vehicle_config, vehicle_path,
-                                                VehicleConfig)
+from aeroassist_ros.core.models.vehicle import load_vehicle
+from aeroassist_ros.core.models.vehicle_config import (load_vehicle_config, vehicle_path,
+                                                       VehicleConfig)
 import pytest
 import yaml
 

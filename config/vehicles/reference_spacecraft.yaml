@@ -1,7 +1,7 @@
 # Reference spacecraft of the paper (Fig. 1, Table 1): mass properties, propulsion,
 # aerodynamics, reference panel geometry, control surfaces and heating limits.
 # SI units unless the key names another (deg, W/cm^2). Every key is declared, with its unit,
-# range and meaning, in aeroassist_ros/core/models/vehicle.py; absent keys take those defaults.
+# range and meaning, in aeroassist_ros/core/models/vehicle_config.py; absent keys take those defaults.
 name: reference_spacecraft
 description: Reference spacecraft of the paper (Fig. 1, Table 1)
 

@@ -4,7 +4,7 @@
 # Kn = lambda / L of reference_spacecraft.yaml ((L/D)max 1.88 at 75 km, 0.60 at 90 km); kept
 # for sensitivity studies (aeroassist sensitivity, --vehicle reference_spacecraft_rarefied).
 # SI units unless the key names another (deg, W/cm^2). Every key is declared, with its unit,
-# range and meaning, in aeroassist_ros/core/models/vehicle.py; absent keys take those defaults.
+# range and meaning, in aeroassist_ros/core/models/vehicle_config.py; absent keys take those defaults.
 name: reference_spacecraft_rarefied
 description: Reference spacecraft, Kn calibrated to 0.07 at 80 km (l_ref = 6.3 cm)
 

@@ -53,7 +53,7 @@ from ..earth.attitude import velocity_ned
 from ..earth.frames import dcm_NE, DEFAULT_EARTH, Earth, earth_rate_E, matmul, spherical_to_ecef
 from ..earth.orbits import inclination
 from ..models.interfaces import AerodynamicModel, AtmosphereModel
-from ..models.vehicle import Propulsion
+from ..models.vehicle_config import Propulsion
 from ..numerics.ops import ops_for
 
 __all__ = ['PointMassModel', 'point_mass_rhs', 'point_mass_state', 'POINT_MASS_STATES',

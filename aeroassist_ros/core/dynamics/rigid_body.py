@@ -62,7 +62,7 @@ from ..earth.frames import (dcm_NE, DEFAULT_EARTH, Earth, earth_rate_E, ecef_to_
                             geodetic_to_ecef, matmul, norm3, omega_NI_N, spherical_to_ecef)
 from ..earth.orbits import inclination
 from ..models.interfaces import AerodynamicModel, AtmosphereModel, ControlDeflections
-from ..models.vehicle import MassProperties, Propulsion
+from ..models.vehicle_config import MassProperties, Propulsion
 from ..numerics.ops import ops_for
 
 __all__ = ['RigidBodyModel', 'RigidBodySettings', 'rigid_body_loads', 'rigid_body_rhs',

@@ -54,7 +54,7 @@ from __future__ import annotations
 
 import math
 import threading
-from typing import Any, NamedTuple, TYPE_CHECKING
+from typing import Any, NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -64,11 +64,9 @@ from .panels import (build_reference_geometry, FlowCondition, panel_loads, Refer
                      wind_direction_B)
 from .table import AeroTable, COEFFICIENT_NAMES, load_table
 from ..interfaces import AeroCoefficients, ControlDeflections
+from ..vehicle_config import VehicleConfig
 from ...earth.constants import DEG
 from ...numerics.ops import is_symbolic, ops_for
-
-if TYPE_CHECKING:
-    from ..vehicle import VehicleConfig
 
 __all__ = ['TransitionAerodynamics', 'WindCoefficients', 'lift_to_drag_ratio',
            'wind_axes_coefficients']
