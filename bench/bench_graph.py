@@ -68,7 +68,7 @@ def _core_rate(scenario: str, duration: float) -> dict:
 
 
 def _graph_rate(scenario: str, duration: float) -> dict:
-    from aeroassist_ros.analysis.histories import read_graph_bag
+    from aeroassist_ros.bags.histories import read_graph_bag
     from aeroassist_ros.ros.graph.run import run_graph
 
     with tempfile.TemporaryDirectory() as tmp:

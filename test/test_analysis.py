@@ -33,7 +33,7 @@ import pytest
 
 SCENARIOS = ('case1', 'case1_onoff', 'case2', 'case3_nominal', 'case3_redundant')
 SHORT = ['inverse.duration_s=20']
-HAVE_BAG_HISTORIES = importlib.util.find_spec('aeroassist_ros.analysis.histories') is not None
+HAVE_BAG_HISTORIES = importlib.util.find_spec('aeroassist_ros.bags.histories') is not None
 
 
 @pytest.fixture(scope='module')
@@ -428,7 +428,7 @@ def test_analyze_and_compare_commands(run_dirs, tmp_path, capsys):
 # -- bags -----------------------------------------------------------------------------------
 
 needs_bag_histories = pytest.mark.skipif(
-    not HAVE_BAG_HISTORIES, reason='aeroassist_ros.analysis.histories (histories_from_bag, the '
+    not HAVE_BAG_HISTORIES, reason='aeroassist_ros.bags.histories (histories_from_bag, the '
                                    'bag-to-histories converter) is not in the tree yet')
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 

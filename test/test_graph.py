@@ -22,7 +22,7 @@ import sys
 import time
 import types
 
-from aeroassist_ros.analysis.histories import read_graph_bag
+from aeroassist_ros.bags.histories import read_graph_bag
 from aeroassist_ros.bags.reader import BagReader
 from aeroassist_ros.core.config.params import ConfigError, load_yaml
 from aeroassist_ros.core.mission.histories import read_histories
@@ -682,7 +682,7 @@ def test_node_parameter_files_declare_valid_values():
 
 
 def test_the_contract_names_what_the_analysis_reads():
-    from aeroassist_ros.analysis import histories
+    from aeroassist_ros.bags import histories
     assert set(histories.ACHIEVED_OUTPUT) <= {
         'speed', 'altitude', 'latitude', 'inclination_change', 'angle_of_attack', 'sideslip',
         'bank_angle', 'roll_rate_law'}

@@ -10,7 +10,8 @@ functions; those under ``if TYPE_CHECKING:`` are only for the type checker and a
 - the layers: ``core`` imports nothing of the package outside ``core``; ``bags`` (bags without
   ROS) imports neither ``ros``, ``analysis`` nor any ROS module (it may look message
   definitions up in the ament index, a file layout: ``ament_index_python``); ``analysis``
-  imports neither ``ros`` nor any ROS module; the commands and the CLI sit on top;
+  imports neither ``ros`` nor any ROS module; ``ros`` does not import ``analysis`` (a run reads
+  its bag back through ``bags``); the commands and the CLI sit on top;
 - no node imports another node (``ros/nodes/*``);
 - no private name (``_x``) imported from another module;
 - no module over 600 lines without a paragraph ``Why one module:`` in its docstring.
@@ -36,6 +37,7 @@ FORBIDDEN = {
     'core': ('ros', 'bags', 'analysis', 'commands', 'cli', 'progress'),
     'bags': ('ros', 'analysis', 'commands', 'cli'),
     'analysis': ('ros', 'commands', 'cli'),
+    'ros': ('analysis', 'commands', 'cli'),
 }
 #: Layers that must not import ROS modules, and the ones each may use all the same.
 WITHOUT_ROS = {'core': (), 'bags': ('ament_index_python',), 'analysis': ()}

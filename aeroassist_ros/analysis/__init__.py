@@ -7,10 +7,8 @@ Modules, from the bottom up (each imports only those above it):
 
 * :mod:`.series`: :class:`~.series.Series` (named, unit-tagged time series), unit conversion,
   display symbols, and :class:`~.series.AnalysisError`;
-* :mod:`.histories`: a bag of the node graph as histories (through
-  :mod:`aeroassist_ros.bags.reader`), and the nodes' status records;
 * :mod:`.loading`: reading runs from disk (run directories, ``histories.npz``, plan folders,
-  bags) and finding them in a folder;
+  bags through :mod:`aeroassist_ros.bags.histories`) and finding them in a folder;
 * :mod:`.derived`: physics recomputed from recorded states (the run's atmosphere, L/D from
   the model and from the motion, (L/D)max), with the core's models and equations;
 * :mod:`.run_data`: :class:`~.run_data.RunData`, the data of one run with unit-tagged

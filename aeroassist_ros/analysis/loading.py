@@ -10,7 +10,7 @@ Where a run comes from (:func:`read_run`):
 * a run directory of ``aeroassist run``: ``histories.npz`` + ``summary.json``, or a ``bag/``
   folder + ``summary.json``;
 * a bag (rosbag2 directory with ``metadata.yaml``, or a ``.mcap`` file), converted by
-  :func:`aeroassist_ros.analysis.histories.read_graph_bag` (through
+  :func:`aeroassist_ros.bags.histories.read_graph_bag` (through
   :mod:`aeroassist_ros.bags.reader`, no ROS);
 * a ``histories.npz`` file;
 * a plan directory of ``aeroassist plan`` (``summary.json`` + ``profiles.npz``): the planner's
@@ -33,8 +33,8 @@ import warnings
 import numpy as np
 import yaml
 
-from .histories import read_graph_bag
 from .series import AnalysisError
+from ..bags.histories import read_graph_bag
 from ..bags.reader import BagReader
 from ..core.mission.histories import read_histories
 
@@ -180,7 +180,7 @@ def read_plan(profiles: str | os.PathLike[str], summary: Mapping[str, Any] | Non
 def read_bag(path: str | os.PathLike[str], summary: Mapping[str, Any] | None = None,
              source: str | os.PathLike[str] | None = None) -> LoadedRun:
     """
-    Read a bag of the node graph (:func:`aeroassist_ros.analysis.histories.read_graph_bag`).
+    Read a bag of the node graph (:func:`aeroassist_ros.bags.histories.read_graph_bag`).
 
     The scenario name is the summary's, else the bag metadata's ``custom_data`` entry
     ``scenario`` (written by ``aeroassist run``). Without a summary the run's summary is to be

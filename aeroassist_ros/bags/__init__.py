@@ -11,6 +11,8 @@ Bags without ROS: MCAP bags in the rosbag2 layout, written and read without rclp
   interface files of the ament index; no message package imported).
 - :mod:`.status` -- the node status record and its levels, shared by the ROS boundary and the
   analysis of bags.
+- :mod:`.histories` -- a bag of the node graph read into the histories of a core-only run
+  (:func:`~.histories.read_graph_bag`: the graph run's summary and the analysis use it).
 
 Nothing here imports rclpy or a message package: the ROS layer (:mod:`aeroassist_ros.ros`)
 imports this package, never the reverse.

@@ -5,7 +5,7 @@ Node status records: the levels of ``diagnostic_msgs/DiagnosticStatus`` and one 
 
 The one definition of a status, shared by the ROS boundary
 (:func:`aeroassist_ros.ros.convert.diagnostic_array_from_status` and its inverse) and by the
-analysis of bags (:func:`aeroassist_ros.analysis.histories.read_graph_bag`).
+analysis of bags (:func:`aeroassist_ros.bags.histories.read_graph_bag`).
 :func:`statuses_of_diagnostic_array` reads a ``DiagnosticArray`` by its fields only, so it takes
 an rclpy message as well as a message decoded from a bag; nothing here imports ROS.
 """

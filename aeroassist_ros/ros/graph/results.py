@@ -4,7 +4,7 @@
 The results of a graph run: its bag read back into histories and a summary, or the error.
 
 :func:`conclude` reads the bag without ROS
-(:func:`aeroassist_ros.analysis.histories.read_graph_bag`) into the histories of a core-only run,
+(:func:`aeroassist_ros.bags.histories.read_graph_bag`) into the histories of a core-only run,
 lays the summary out as the core-only one (:func:`aeroassist_ros.core.mission.summary.summarize`,
 and for an optimal scenario the plan's summary with the pass's figures), writes both, and raises
 :class:`GraphRunError` naming what fell short (a failed node, a stop, a file not written).
@@ -22,7 +22,7 @@ from typing import Any
 
 from .supervisor import RunResult
 from ..contract import plan_from_joints
-from ...analysis.histories import read_graph_bag
+from ...bags.histories import read_graph_bag
 from ...core.mission.optimal import pass_problem, pass_summary
 from ...core.mission.scenarios import Scenario
 from ...core.mission.summary import summarize

@@ -12,7 +12,7 @@ finishes, the others are stopped in reverse order, the recorder last, so the bag
 message published. A node that dies, fails or stops answering (the lockstep timeouts) ends the
 run with a message naming it; SIGINT or SIGTERM ends it cleanly; in every case the bag is
 closed and readable. The bag is then read back without ROS
-(:func:`aeroassist_ros.analysis.histories.read_graph_bag`) into the histories of a core-only
+(:func:`aeroassist_ros.bags.histories.read_graph_bag`) into the histories of a core-only
 run, and the summary is computed from them by
 :func:`aeroassist_ros.core.mission.summary.summarize`.
 

@@ -34,8 +34,8 @@ from typing import Any
 
 import numpy as np
 
-from ..bags.reader import BagReader
-from ..bags.status import NodeStatus, statuses_of_diagnostic_array
+from .reader import BagReader
+from .status import NodeStatus, statuses_of_diagnostic_array
 from ..core.dynamics.rigid_body import RIGID_BODY_STATES
 
 __all__ = ['ACHIEVED_OUTPUT', 'GraphBag', 'NodeStatus', 'histories_from_bag', 'read_graph_bag']
