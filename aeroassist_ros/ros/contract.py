@@ -100,7 +100,7 @@ SATURATION_LIMITS = ('thrust_min', 'thrust_max', 'propellant', 'elevator', 'aile
 
 
 #: ``guidance/profile`` of an optimal scenario: joint name -> the planner profile it carries
-#: (:data:`aeroassist_ros.core.planner.problems.plane_change_result.PROFILE_UNITS`), SI, on the
+#: (:data:`aeroassist_ros.core.planner.problems.plane_change.PROFILE_UNITS`), SI, on the
 #: plan's time axis (0 at the deorbit impulse). ``time`` repeats ``time_from_start`` exactly (ROS
 #: durations are whole nanoseconds), so the nodes rebuild the plan's arrays bit for bit. The
 #: joints after ``time`` are published when the plan has them, finite ((L/D)max is NaN in the

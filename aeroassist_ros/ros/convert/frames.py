@@ -9,7 +9,7 @@ Core: body FRD (x forward, y right, z down), local NED, ECEF ``E``. ROS: body FL
 rotation taking child-frame components to parent-frame components, as a unit quaternion
 ``(x, y, z, w)``: :func:`ros_quaternion_from_dcm` and :func:`dcm_from_ros_quaternion`, built on
 the core's scalar-first quaternion of a direction-cosine matrix
-(:func:`aeroassist_ros.core.earth.frames.quaternion_from_dcm`, Shepperd's method), whose
+(:func:`aeroassist_ros.core.earth.attitude.quaternion_from_dcm`, Shepperd's method), whose
 ``dcm_CP`` (parent components to child components) is the transpose of the ROS rotation.
 """
 
@@ -90,7 +90,7 @@ def dcm_from_ros_quaternion(quaternion_xyzw: Any, field: str = 'quaternion') -> 
     Rotation matrix ``dcm_PC`` of a unit ROS quaternion ``(x, y, z, w)`` (see above).
 
     The transpose of the core's direction-cosine matrix of the scalar-first ``(w, x, y, z)``
-    (:func:`aeroassist_ros.core.earth.frames.dcm_from_quaternion`).
+    (:func:`aeroassist_ros.core.earth.attitude.dcm_from_quaternion`).
 
     Raises
     ------
