@@ -5,7 +5,9 @@ The ``aeroassist`` command (DESIGN.md section 7).
 
 ``scenarios``, ``showcase``, ``run``, ``plan`` and, as they land, ``analyze``, ``compare`` and
 ``play``. Sub-commands that need ROS import it lazily, so ``aeroassist run --core-only`` and
-the analysis commands work on a machine without rclpy. Errors in the input (unknown scenario,
+the analysis commands work on a machine without rclpy. ``run --core-only`` and ``plan`` are
+thin layers over the Python API (:func:`aeroassist_ros.api.run`,
+:func:`aeroassist_ros.api.plan`). Errors in the input (unknown scenario,
 bad ``--set``, an output folder that cannot be created or written) print one line naming the
 problem and exit with status 2, before any work starts; a failed run exits 1.
 """
@@ -112,12 +114,17 @@ def _run(args: argparse.Namespace) -> int:
     out = writable_directory(args.out)
     if args.vehicle:
         args.overrides = [f'vehicle={args.vehicle}', *args.overrides]
+    core_run = None
     if args.core_only:
-        from .core.mission.runner import run_scenario
+        from . import api
+        from .core.config.params import parse_assignments
+        changes = parse_assignments(args.overrides, '--set')
         try:
             with Progress(quiet=args.quiet) as progress:
                 progress.phase('building the engine (a first run compiles it)')
-                summary = run_scenario(args.scenario, out, args.overrides, _progress(progress))
+                core_run = api.run(args.scenario, changes, progress=_progress(progress))
+                core_run = core_run.save(out)
+            summary = core_run.summary
         except OSError as error:  # a full disk or a folder gone under the run
             partial = Path(error.filename) if error.filename else None
             if partial is not None and partial.parent.resolve() == out.resolve():
@@ -139,7 +146,9 @@ def _run(args: argparse.Namespace) -> int:
         try:
             with Progress(quiet=args.quiet) as progress:
                 progress.phase('writing the report and its figures')
-                summary['report'] = str(report_for_run_dir(out, overrides=args.overrides))
+                report = (core_run.report(out) if core_run is not None else
+                          report_for_run_dir(out, overrides=args.overrides))
+                summary = {**summary, 'report': str(report)}
         except AnalysisError as error:
             # The run's files are written; a report that cannot be drawn does not undo them.
             print(f'aeroassist run: no report: {error}', file=sys.stderr)

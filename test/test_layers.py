@@ -11,7 +11,8 @@ functions; those under ``if TYPE_CHECKING:`` are only for the type checker and a
   ROS) imports neither ``ros``, ``analysis`` nor any ROS module (it may look message
   definitions up in the ament index, a file layout: ``ament_index_python``); ``analysis``
   imports neither ``ros`` nor any ROS module; ``ros`` does not import ``analysis`` (a run reads
-  its bag back through ``bags``); the commands and the CLI sit on top;
+  its bag back through ``bags``); ``api`` (the Python API) imports neither ``ros`` nor any ROS
+  module, and no layer below it imports it; the commands and the CLI sit on top;
 - no node imports another node (``ros/nodes/*``);
 - no private name (``_x``) imported from another module;
 - no module over 600 lines without a paragraph ``Why one module:`` in its docstring.
@@ -34,13 +35,15 @@ ROS_MODULES = ('rclpy', 'rosidl_runtime_py', 'rosidl_parser', 'ament_index_pytho
                'tf2_msgs', 'rosbag2_py', 'launch', 'launch_ros')
 #: Layer -> the package's layers it must not import.
 FORBIDDEN = {
-    'core': ('ros', 'bags', 'analysis', 'commands', 'cli', 'progress'),
-    'bags': ('ros', 'analysis', 'commands', 'cli'),
-    'analysis': ('ros', 'commands', 'cli'),
-    'ros': ('analysis', 'commands', 'cli'),
+    'core': ('ros', 'bags', 'analysis', 'api', 'commands', 'cli', 'progress'),
+    'bags': ('ros', 'analysis', 'api', 'commands', 'cli'),
+    'analysis': ('ros', 'api', 'commands', 'cli'),
+    'ros': ('analysis', 'api', 'commands', 'cli'),
+    # The Python API sits on core, bags and analysis, beside ros (never importing it).
+    'api': ('ros', 'commands', 'cli', 'progress'),
 }
 #: Layers that must not import ROS modules, and the ones each may use all the same.
-WITHOUT_ROS = {'core': (), 'bags': ('ament_index_python',), 'analysis': ()}
+WITHOUT_ROS = {'core': (), 'bags': ('ament_index_python',), 'analysis': (), 'api': ()}
 LONG_MODULE_LINES = 600
 
 
@@ -215,7 +218,7 @@ SOURCES = package_sources()
 
 def test_the_walk_sees_every_layer():
     layers = {_layer(_module_name(k)[0]) for k in SOURCES}
-    assert {'core', 'bags', 'ros', 'analysis', 'commands'} <= layers
+    assert {'core', 'bags', 'ros', 'analysis', 'api', 'commands'} <= layers
     assert f'{PACKAGE}.ros.nodes.dynamics' in {_module_name(k)[0] for k in SOURCES}
 
 
@@ -257,6 +260,9 @@ _BAD = {
     f'{PACKAGE}.ros.nodes.__init__': '',
     f'{PACKAGE}.ros.nodes.one': 'from .two import main\n',
     f'{PACKAGE}.ros.nodes.two': 'def main():\n    pass\n',
+    f'{PACKAGE}.api': 'def run():\n    from .ros.graph import run\n',
+    f'{PACKAGE}.analysis.__init__': '',
+    f'{PACKAGE}.analysis.report': 'from ..api import run\n',
 }
 
 
@@ -266,6 +272,9 @@ def test_the_checks_catch_a_circle_a_layer_break_a_node_import_and_a_private_nam
     assert any('core.c imports aeroassist_ros.ros.convert' in p for p in found)
     assert any('bags.reader imports the ROS module rclpy' in p for p in found)
     assert any('node aeroassist_ros.ros.nodes.one imports node' in p for p in found)
+    # The API never reaches the node graph, and nothing below it reaches up to it.
+    assert any('api imports aeroassist_ros.ros.graph' in p for p in found)
+    assert any('analysis.report imports aeroassist_ros.api' in p for p in found)
     # An import only for the type checker is not a layer break.
     assert not any('core.d' in p for p in found)
     assert private_imports(_BAD) == [f'{PACKAGE}.core.c imports {PACKAGE}.core.a._hidden']

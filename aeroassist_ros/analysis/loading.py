@@ -38,8 +38,8 @@ from ..bags.histories import read_graph_bag
 from ..bags.reader import BagReader
 from ..core.mission.histories import read_histories
 
-__all__ = ['LoadedRun', 'find_runs', 'read_bag', 'read_histories_file', 'read_plan',
-           'read_run']
+__all__ = ['LoadedRun', 'find_runs', 'plan_as_run', 'read_bag', 'read_histories_file',
+           'read_plan', 'read_run']
 
 
 @dataclasses.dataclass
@@ -72,7 +72,7 @@ class LoadedRun:
     histories: dict[str, np.ndarray]
     summary: dict[str, Any]
     scenario: str
-    source: Path
+    source: Path | None
     overrides: list[str] | None = None
     read_warnings: list[str] = dataclasses.field(default_factory=list)
     saturation: dict[str, int] = dataclasses.field(default_factory=dict)
@@ -164,9 +164,21 @@ def read_plan(profiles: str | os.PathLike[str], summary: Mapping[str, Any] | Non
     file = Path(profiles)
     try:
         with np.load(file, allow_pickle=False) as data:
-            histories = {f'plan/{k}': np.asarray(data[k]) for k in data.files}
+            arrays = {k: np.asarray(data[k]) for k in data.files}
     except (OSError, ValueError) as error:
         raise AnalysisError(f'{file}: cannot read the planner profiles ({error})') from None
+    return plan_as_run(arrays, summary, source or file)
+
+
+def plan_as_run(profiles: Mapping[str, Any], summary: Mapping[str, Any] | None = None,
+                source: str | os.PathLike[str] | None = None) -> LoadedRun:
+    """
+    Return a plan's profiles (``profiles.npz`` names and units) as a run: ``plan/*``, no steps.
+
+    What :func:`read_plan` reads from a file, for profiles held in memory (a plan made in this
+    process); the scenario is named as there.
+    """
+    histories = {f'plan/{k}': np.asarray(v) for k, v in profiles.items()}
     histories['t'] = np.zeros(0)
     merged = dict(summary or {})
     scenario = str(merged.get('scenario', ''))
@@ -174,7 +186,7 @@ def read_plan(profiles: str | os.PathLike[str], summary: Mapping[str, Any] | Non
     if (not scenario or scenario.startswith('optimal_plane_change')) and target is not None:
         scenario = f'optimal_{float(target):g}deg'
     merged.setdefault('kind', 'optimal')
-    return LoadedRun(histories, merged, scenario, Path(source or file))
+    return LoadedRun(histories, merged, scenario, Path(source) if source is not None else None)
 
 
 def read_bag(path: str | os.PathLike[str], summary: Mapping[str, Any] | None = None,

@@ -78,6 +78,10 @@ class RunData:
         used to rebuild its scenario configuration and vehicle.
     read_warnings
         Warnings met while reading (a truncated bag ...), shown in the report.
+    loaded_scenario
+        The run's loaded :class:`~aeroassist_ros.core.mission.scenarios.Scenario`, when the
+        caller has it (a run made in this process): used as it is instead of being rebuilt
+        from the name and the overrides (so a vehicle given as an object is the one reported).
 
     Raises
     ------
@@ -90,7 +94,7 @@ class RunData:
                  summary: Mapping[str, Any] | None = None, scenario: str | None = None,
                  source: str | os.PathLike[str] | None = None,
                  overrides: list[str] | None = None,
-                 read_warnings: Iterable[str] = ()) -> None:
+                 read_warnings: Iterable[str] = (), loaded_scenario: Any = None) -> None:
         self.histories = {k: np.asarray(v) for k, v in histories.items()}
         self.summary: dict[str, Any] = dict(summary or {})
         self.scenario = scenario if scenario is not None else str(self.summary.get('scenario',
@@ -102,6 +106,8 @@ class RunData:
         self.overrides_known = overrides is not None or 'overrides' in self.summary
         self.read_warnings = list(read_warnings)
         self._cache: dict[str, Any] = {}
+        if loaded_scenario is not None:
+            self._cache['scenario'] = loaded_scenario
         where = f' ({self.source})' if self.source else ''
         if 't' not in self.histories:
             raise AnalysisError(f'run{where}: the histories have no time axis "t"')

@@ -3,8 +3,9 @@
 """
 ``aeroassist plan --delta-i-deg X [--out DIR] [--set KEY=VALUE ...]``: the planner alone.
 
-Plans the minimum-propellant aeroassisted plane change to Delta i_f = X deg
-(:class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangePlanner`, settings from
+Plans the minimum-propellant aeroassisted plane change to Delta i_f = X deg (a thin layer over
+:func:`aeroassist_ros.api.plan`, which runs
+:class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangePlanner`; settings from
 ``config/planner/plane_change.yaml`` and the ``--set`` overrides), re-integrates it with the
 independent propagator (unless ``--no-check``), prints a short summary and writes into DIR
 (default ``plan_<X>deg``):
@@ -155,27 +156,23 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
 
 def run(args: argparse.Namespace) -> int:
     """Plan, check, write ``summary.json`` and ``profiles.npz``, print a summary."""
-    from ..core.config.params import ConfigError
+    from .. import api
+    from ..core.config.params import ConfigError, parse_assignments
     from ..core.config.resources import writable_directory
-    from ..core.models.vehicle import load_vehicle
-    from ..core.planner.problems.plane_change import (load_plane_change_config, PlaneChangePlanner,
-                                                      PlaneChangeUnreachable)
-    from ..core.planner.solve import PlannerError
     from ..progress import Progress
     try:
-        config = load_plane_change_config(str(args.config) if args.config else None,
-                                          list(args.overrides))
+        config = api.planner_settings(args.config, parse_assignments(args.overrides, 'override'))
         if args.delta_i_deg is not None:
             config = config.with_overrides({'delta_i_deg': args.delta_i_deg},
                                            source='--delta-i-deg')
-        vehicles = [load_vehicle(name) for name in args.vehicle]
+        vehicles = [api.load_vehicle(name) for name in args.vehicle]
     except ConfigError as error:
         print(f'aeroassist plan: {error}', file=sys.stderr)
         return 2
     if args.sweep is not None:
         try:
             return run_sweep(args, config, vehicles)
-        except (PlaneChangeUnreachable, PlannerError) as error:
+        except api.PlannerError as error:   # PlaneChangeUnreachable too
             print(f'aeroassist plan: {error}', file=sys.stderr)
             return 3
     if len(vehicles) > 1:
@@ -188,20 +185,19 @@ def run(args: argparse.Namespace) -> int:
     except ConfigError as error:
         print(f'aeroassist plan: {error}', file=sys.stderr)
         return 2
-    planner = PlaneChangePlanner(config, vehicles[0])
     check = '' if args.no_check else ', then the re-integration check'
     try:
         with Progress(quiet=args.quiet) as progress:
             progress.phase(f'planning the {config.delta_i_deg:g} deg plane change (IPOPT{check})')
-            result = planner.solve(config.delta_i_deg, validate=not args.no_check)
-    except (PlaneChangeUnreachable, PlannerError) as error:
+            planned = api.plan(vehicle=vehicles[0], settings=config, check=not args.no_check)
+    except api.PlannerError as error:   # PlaneChangeUnreachable too
         print(f'aeroassist plan: {error}', file=sys.stderr)
         return 3
-    summary_path, profiles_path = result.write(out, extra={'config': config.to_mapping()})
-    summary = result.summary()
-    print(format_summary(summary))
+    planned.save(out)
+    summary_path, profiles_path = out / 'summary.json', out / 'profiles.npz'
+    print(format_summary(planned.summary))
     print(f'wrote {summary_path} and {profiles_path}')
-    check = result.reintegration
+    check = planned.reintegration
     if check is not None and not (check.lands_in_target and check.limits_respected):
         print('aeroassist plan: the re-integration check FAILED (see reintegration in '
               f'{summary_path})', file=sys.stderr)

@@ -23,6 +23,7 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 import dataclasses
 import difflib
+import json
 import math
 from pathlib import Path
 import re
@@ -31,8 +32,8 @@ from typing import Any, ClassVar, TypeVar
 
 import yaml
 
-__all__ = ['Config', 'ConfigError', 'Param', 'load_yaml', 'param', 'parse_assignments',
-           'parse_yaml', 'same_as']
+__all__ = ['Config', 'ConfigError', 'Param', 'dotted_keys', 'format_assignments', 'load_yaml',
+           'param', 'parse_assignments', 'parse_yaml', 'same_as']
 
 C = TypeVar('C', bound='Config')
 
@@ -341,6 +342,61 @@ def parse_assignments(items: list[str], source: str) -> dict[str, Any]:
             out[key.strip()] = parse_yaml(text) if text.strip() else ''
         except yaml.YAMLError as error:
             raise ConfigError(f'{source}: {key}: cannot parse {text!r}: {error}') from None
+    return out
+
+
+def format_assignments(values: Mapping[str, Any]) -> list[str]:
+    """
+    Return ``KEY=VALUE`` strings of a mapping of dotted keys: the inverse of parse_assignments.
+
+    Each value is written so that :func:`parse_assignments` reads it back equal: a string
+    bare when YAML reads it as that string (``vehicle=reference_spacecraft_rarefied``), else
+    quoted; numbers, booleans and lists in YAML flow form (``inverse.step_s=0.05``,
+    ``trim=false``).
+    """
+    out = []
+    for key, value in values.items():
+        if isinstance(value, str):
+            try:
+                bare = parse_yaml(value) == value if value.strip() else value == ''
+            except yaml.YAMLError:
+                bare = False
+            text = value if bare else json.dumps(value)
+        elif isinstance(value, bool):
+            text = 'true' if value else 'false'
+        elif isinstance(value, (int, float)):
+            text = repr(value)
+        else:
+            text = json.dumps(value)
+        out.append(f'{key}={text}')
+    return out
+
+
+def dotted_keys(*sections: Mapping[str, Any] | None, source: str = 'changes') -> dict[str, Any]:
+    """
+    Merge nested mappings of values into one mapping of dotted keys.
+
+    ``{'inverse': {'step_s': 0.05}}`` and ``{'inverse.step_s': 0.05}`` both give
+    ``{'inverse.step_s': 0.05}``; a mapping is a section (no declared value is a mapping), any
+    other value a leaf. Later mappings win. A key that is not a non-empty string raises
+    ConfigError naming ``source``.
+    """
+    out: dict[str, Any] = {}
+
+    def walk(mapping: Mapping[str, Any], prefix: str) -> None:
+        for key, value in mapping.items():
+            if not isinstance(key, str) or not key.strip('.'):
+                raise ConfigError(f'{source}: a key must be a non-empty string, got {key!r}')
+            if isinstance(value, Mapping):
+                walk(value, f'{prefix}{key}.')
+            else:
+                out[prefix + key] = value
+    for section in sections:
+        if section is None:
+            continue
+        if not isinstance(section, Mapping):
+            raise ConfigError(f'{source}: expected a mapping of values, got {section!r}')
+        walk(section, '')
     return out
 
 

@@ -44,7 +44,8 @@ from ..planner.problems.plane_change import (load_plane_change_config, PlaneChan
                                              PlaneChangePlanner)
 
 __all__ = ['OptimalInverseSettings', 'OptimalScenario', 'inverse_config_for_plan',
-           'pass_problem', 'pass_summary', 'plan_profiles', 'run_optimal_scenario', 'window_of']
+           'pass_problem', 'pass_summary', 'plan_for_scenario', 'plan_profiles',
+           'run_optimal_scenario', 'window_of']
 
 #: Planner profile -> inverse-simulation output (SI on both sides).
 _PROFILE_OUTPUTS = {'angle_of_attack_rad': 'angle_of_attack', 'bank_angle_rad': 'bank_angle',
@@ -234,6 +235,18 @@ def pass_summary(inner: dict[str, Any], start_s: float, duration_s: float,
     }
 
 
+def plan_for_scenario(scenario: Any) -> Any:
+    """
+    Plan an optimal scenario's plane change: its planner settings, vehicle and atmosphere.
+
+    Returns the :class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangeResult`
+    of ``planner.delta_i_deg``, re-integrated (the first half of :func:`run_optimal_scenario`).
+    """
+    config: OptimalScenario = scenario.config
+    planner = PlaneChangePlanner(config.planner, scenario.vehicle, scenario.atmosphere)
+    return planner.solve(config.planner.delta_i_deg)
+
+
 def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None] | None = None,
                          plan: Any = None) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """
@@ -248,8 +261,7 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
     started = time.perf_counter()
     config: OptimalScenario = scenario.config
     if plan is None:
-        planner = PlaneChangePlanner(config.planner, scenario.vehicle, scenario.atmosphere)
-        plan = planner.solve(config.planner.delta_i_deg)
+        plan = plan_for_scenario(scenario)
     inverse_config, profiles, start = pass_problem(config.inverse, plan.profiles)
     model = build_model(scenario.vehicle, scenario.atmosphere)
     limits, rates = surface_limits(scenario.vehicle)

@@ -97,6 +97,9 @@ class Scenario:
     path: Path
     #: The atmosphere the run flies (``config.atmosphere``, built once at load).
     atmosphere: AtmosphereModel
+    #: The dotted-key changes over the scenario file it was loaded with (``vehicle_overrides.*``
+    #: keys went to the vehicle file), in the order given.
+    changes: dict[str, Any] = dataclasses.field(default_factory=dict)
 
     @property
     def kind(self) -> str:
@@ -164,7 +167,7 @@ def load_scenario(name: str, overrides: list[str] | dict[str, Any] | None = None
         config = config.with_overrides(scenario_items, source='--set')
     vehicle = load_vehicle(config.vehicle, overrides=vehicle_items or None)
     return Scenario(name=path.stem, config=config, vehicle=vehicle, path=path,
-                    atmosphere=build_atmosphere(config.atmosphere))
+                    atmosphere=build_atmosphere(config.atmosphere), changes=items)
 
 
 def _split_overrides(overrides: list[str] | dict[str, Any] | None) -> dict[str, Any]:
