@@ -275,8 +275,9 @@ class Plan:
         """
         Return one profile as a :class:`Series` (name, unit, times [s], values).
 
-        ``name``: a key of :attr:`profiles` (``altitude_m``, ``heat_rate_W_cm2``) or the SI name
-        (``altitude``, ``heat_rate`` [W/m^2]).
+        ``name``: a key of :attr:`profiles` (``altitude_m``, ``heat_rate_W_cm2``) or the same
+        without its unit (``altitude``, ``heat_rate``); the unit is the one the key names
+        (convert with :meth:`Series.to`, e.g. ``.to('W/m^2')``).
         """
         return self.data.plan(name)
 

@@ -118,11 +118,12 @@ def _run(args: argparse.Namespace) -> int:
     if args.core_only:
         from . import api
         from .core.config.params import parse_assignments
-        changes = parse_assignments(args.overrides, '--set')
+        # Validated before any work starts (a bad --set is one line, exit 2).
+        scenario = api.load_scenario(args.scenario, parse_assignments(args.overrides, '--set'))
         try:
             with Progress(quiet=args.quiet) as progress:
                 progress.phase('building the engine (a first run compiles it)')
-                core_run = api.run(args.scenario, changes, progress=_progress(progress))
+                core_run = api.run(scenario, progress=_progress(progress))
                 core_run = core_run.save(out)
             summary = core_run.summary
         except OSError as error:  # a full disk or a folder gone under the run

@@ -289,6 +289,9 @@ class RunData:
                     return key, 's'
             return None
         if f'plan/{name}' in self.histories:
+            for suffix, unit in _SUFFIX_UNITS:   # a profiles.npz name: the unit it names
+                if name.endswith(suffix):
+                    return f'plan/{name}', unit
             return f'plan/{name}', _PLAN_SI.get(name) or (
                 'N' if name == 'thrust' else output_unit(name))
         for suffix, unit in _SUFFIX_UNITS:
