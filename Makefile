@@ -44,7 +44,7 @@ PYTHON ?= $(shell $(FIND_PYTHON))
 export ROS_LOG_DIR ?= $(abspath $(OUT))/ros-log
 export PYTHONDONTWRITEBYTECODE := 1
 
-.PHONY: setup run test test-ros lint bench lock clean python
+.PHONY: setup run test test-ros lint bench docs lock clean python
 
 setup: $(STAMP)
 
@@ -72,6 +72,11 @@ test-ros: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/python -m pytest -m lint $(PYTEST_ARGS)
+
+## The manual (docs/manual, Sphinx) into $(OUT)/manual/index.html; any warning fails the build.
+docs: $(STAMP)
+	$(BIN)/python -m sphinx -W --keep-going -q -b html docs/manual $(OUT)/manual
+	@echo "manual: $(OUT)/manual/index.html"
 
 bench: $(STAMP)
 	@for script in bench/*.py; do echo "== $$script"; $(BIN)/python $$script || exit 1; done

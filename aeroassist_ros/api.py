@@ -266,7 +266,7 @@ class Plan:
 
     @functools.cached_property
     def data(self) -> Any:
-        """Return the plan as an :class:`~aeroassist_ros.analysis.run_data.RunData` (``plan/*``)."""
+        """Return the plan as a :class:`~aeroassist_ros.analysis.run_data.RunData` (``plan/*``)."""
         from .analysis.loading import plan_as_run
         from .analysis.run_data import RunData
         return RunData.from_loaded(plan_as_run(self.profiles, self.summary, self.source))
@@ -417,7 +417,7 @@ class Run:
 
     @property
     def tracking_errors(self) -> dict[str, float]:
-        """Largest |achieved - desired| of each imposed output over the run (SI)."""
+        """Return the largest absolute tracking error of each imposed output over the run (SI)."""
         return dict(self.summary.get('max_tracking_error', {}))
 
     @property

@@ -16,12 +16,11 @@ from pathlib import Path
 import subprocess
 import sys
 
-import numpy as np
-import pytest
-
 from aeroassist_ros import api, cli
 from aeroassist_ros.core.mission.histories import read_histories
 from aeroassist_ros.core.mission.runner import run_scenario
+import numpy as np
+import pytest
 
 #: A short case 1 (200 steps of 0.1 s) and a coarse plan (one start, 10 x 5 mesh).
 SHORT_RUN = {'inverse': {'duration_s': 20.0}}
@@ -44,7 +43,7 @@ def _without_timings(value):
 
 
 def _json(value):
-    """The value as summary.json holds it (NaN written as null, tuples as lists)."""
+    """Return the value as summary.json holds it (NaN written as null, tuples as lists)."""
     return json.loads(json.dumps(api._plain(value)))
 
 
@@ -205,7 +204,7 @@ def test_a_saved_run_reads_back_into_the_same_run_with_figures_and_report(short_
 
 @pytest.fixture(scope='module')
 def coarse_plans(tmp_path_factory):
-    """The 5 deg plan on a coarse mesh, through the API and through ``aeroassist plan``."""
+    """Plan 5 deg on a coarse mesh, through the API and through ``aeroassist plan``."""
     root = tmp_path_factory.mktemp('api_plans')
     plan = api.plan(5.0, **COARSE_PLAN)
     assert cli.main(['plan', '--delta-i-deg', '5', '--quiet', '--out', str(root / 'cli'),
@@ -236,8 +235,8 @@ def test_the_plan_result_object(coarse_plans):
                         m_i * (1 - math.exp(-deorbit.magnitude_m_s / c)), rel_tol=1e-12)
     assert math.isclose(np.linalg.norm(deorbit.up_east_north_m_s), deorbit.magnitude_m_s,
                         rel_tol=1e-12)
-    burned = sum(i.propellant_kg for i in plan.impulses) + sum(a.propellant_kg
-                                                              for a in plan.thrust_arcs)
+    burned = (sum(i.propellant_kg for i in plan.impulses)
+              + sum(a.propellant_kg for a in plan.thrust_arcs))
     assert math.isclose(burned / m_i, plan.propellant_fraction, rel_tol=2e-3)
     assert plan.propellant_fraction < plan.propulsive_fraction
     assert plan.lands and plan.reintegration.lands_in_target

@@ -10,7 +10,7 @@ import sys
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-SOURCES = ['aeroassist_ros', 'test', 'bench', 'launch', 'setup.py', 'requirements']
+SOURCES = ['aeroassist_ros', 'test', 'bench', 'launch', 'setup.py', 'requirements', 'docs']
 pytestmark = pytest.mark.lint
 
 

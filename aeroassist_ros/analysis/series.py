@@ -180,5 +180,5 @@ class Series:
         return dataclasses.replace(self, t=self.t[mask], values=self.values[mask])
 
     def max_abs(self) -> float:
-        """Largest |value| (0 for an empty series)."""
+        """Largest absolute value (0 for an empty series)."""
         return float(np.max(np.abs(self.values))) if len(self) else 0.0
