@@ -178,6 +178,8 @@ def test_package_xml_declares_every_imported_ros_package_and_no_other():
     unknown = {n for n in imported - ros_imported - set(PYTHON_KEYS) - OPTIONAL
                if n not in sys.stdlib_module_names and n != '__future__'}
     assert not unknown, f'imports without a dependency in package.xml: {sorted(unknown)}'
-    readme = (ROOT / 'README.md').read_text(encoding='utf-8')
+    # The set-up notes: the README's front door and the manual's development page.
+    readme = ((ROOT / 'README.md').read_text(encoding='utf-8')
+              + (ROOT / 'docs' / 'manual' / 'development.md').read_text(encoding='utf-8'))
     for name in (n for n in libraries if PYTHON_KEYS[n] is None):
         assert f'pip install {name}' in readme, f'README gives no pip line for {name}'
