@@ -28,6 +28,9 @@ LOCK := requirements/$(ROS_DISTRO).lock
 VENV_ABS := $(abspath $(VENV))
 BIN := $(VENV_ABS)/bin
 STAMP := $(VENV_ABS)/.aeroassist-stamp
+# The interface packages (aeroassist_msgs, and tf2_msgs where the environment lacks it), built
+# with rosidl into the venv by interfaces/build.py; their sources are prerequisites of the stamp.
+INTERFACE_SOURCES := $(shell find interfaces -type f -not -name '*.pyc' 2>/dev/null)
 
 # The first CPython of PYTHON_VERSIONS that runs, as an absolute path: `pythonX.Y` on PATH, or a
 # pyenv-installed X.Y.* (pyenv's shim runs only the versions selected, so PYENV_VERSION picks it).
@@ -51,11 +54,12 @@ setup: $(STAMP)
 python:
 	@echo $(PYTHON)
 
-$(STAMP): $(LOCK) setup.py setup.cfg package.xml
+$(STAMP): $(LOCK) setup.py setup.cfg package.xml $(INTERFACE_SOURCES)
 	@test -n "$(PYTHON)" || { echo "error: no CPython $(PYTHON_VERSIONS) found on PATH or in pyenv (ROS 2 $(ROS_DISTRO) wheels need one of them)"; exit 1; }
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV_ABS)
 	$(BIN)/python -m pip install --quiet -r $(LOCK)
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	$(BIN)/python interfaces/build.py --prefix $(VENV_ABS)
 	@touch $(STAMP)
 
 ## The main job on its embedded default (see README "Quick start").
