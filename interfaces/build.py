@@ -172,7 +172,7 @@ def main(argv: list[str] | None = None) -> int:
     """Command line: build the interface packages into ``--prefix`` (exit 1 on failure)."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0].strip())
     parser.add_argument('--prefix', type=Path, default=Path(sys.prefix),
-                        help='install prefix (default: this Python\'s prefix, the venv)')
+                        help="install prefix (default: this Python's prefix, the venv)")
     parser.add_argument('--jobs', type=int, default=os.cpu_count() or 1,
                         help='parallel build jobs (default: the CPU count)')
     parser.add_argument('--force', action='store_true', help='build even when up to date')

@@ -201,7 +201,10 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
         np.testing.assert_allclose([linear.x, linear.y, linear.z], v_B * [1, -1, -1],
                                    rtol=1e-12, atol=1e-9)
         flight = by_topic['/state/flight'][stamp]
-        values = dict(zip(flight.name, flight.position))
+        # aeroassist_msgs/FlightOutputs: the outputs by field name, with the vehicle's limits.
+        values = {name: getattr(flight, name) for name in ('longitude', 'latitude', 'altitude')}
+        assert (flight.heat_rate_limit, flight.wall_temperature_limit) == (50e4, 1666.0)
+        assert 0 < flight.heat_rate < flight.heat_rate_limit and flight.header.frame_id == 'earth'
         navsat = by_topic['/state/navsat'][stamp]
         # NavSatFix is WGS-84 geodetic (the closed-form inverse gives the ECEF position back);
         # state/flight keeps the spherical Earth's geocentric values (same longitude).

@@ -44,7 +44,7 @@ def _build_module():
 
 
 def _filled(msg_type, seed):
-    """A message with every primitive field set to a distinct value (seed-dependent)."""
+    """Return a message with every primitive field set to a distinct value (seed-dependent)."""
     msg = msg_type()
     for k, (name, kind) in enumerate(msg.get_fields_and_field_types().items()):
         value = seed + k
@@ -95,7 +95,7 @@ def test_the_packages_are_installed_in_the_environment():
 
 
 def test_tf_message_has_the_upstream_type_hash():
-    """TFMessage built from its definition is the very type of ROS 2's tf2_msgs."""
+    """The TFMessage built from its definition is the very type of ROS 2's tf2_msgs."""
     assert type_hash('tf2_msgs/msg/TFMessage') == TF_MESSAGE_HASH
     encoding, text = message_definition('tf2_msgs/msg/TFMessage')
     assert encoding == 'ros2msg' and 'MSG: geometry_msgs/TransformStamped' in text

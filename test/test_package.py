@@ -62,10 +62,32 @@ def test_colcon_build_and_test_in_a_scratch_workspace(tmp_path):
         '.venv', '.venv-*', '.lock-venv*', '.git', 'out', 'build', 'install', 'log',
         '*.egg-info', '__pycache__'))
     ws = tmp_path / 'ws'
-    env = dict(os.environ, AMENT_PREFIX_PATH=str(BIN.parent), COLCON_HOME=str(tmp_path / 'ch'))
-    build = subprocess.run([str(BIN / 'colcon'), 'build', '--base-paths', 'src'], cwd=ws,
-                           env=env, capture_output=True, text=True, timeout=600)
+    # The underlay is the venv without the interface packages built into it by make setup (a
+    # ROS installation has no aeroassist_msgs): a copy of its ament index without them.
+    underlay = _underlay_without(tmp_path / 'underlay', ('aeroassist_msgs', 'tf2_msgs'))
+    env = dict(os.environ, AMENT_PREFIX_PATH=str(underlay), CMAKE_PREFIX_PATH=str(underlay),
+               PATH=f'{BIN}{os.pathsep}{os.environ.get("PATH", "")}',
+               COLCON_HOME=str(tmp_path / 'ch'))
+    # tf2_msgs from its definition where the environment lacks it (the README's command).
+    base_paths = ['src', f'src/{PACKAGE}/interfaces']
+    if not (BIN.parent / 'share' / 'ament_index' / 'resource_index' / 'packages' /
+            'tf2_msgs').is_file() or (BIN.parent / 'share' / 'tf2_msgs' /
+                                      '.aeroassist-source-hash').is_file():
+        base_paths.append(f'src/{PACKAGE}/interfaces/fallback/tf2_msgs')
+    build = subprocess.run([str(BIN / 'colcon'), 'build', '--base-paths', *base_paths,
+                            '--cmake-args', '-DBUILD_TESTING=OFF',
+                            f'-DPython3_EXECUTABLE={sys.executable}'],
+                           cwd=ws, env=env, capture_output=True, text=True, timeout=900)
     assert build.returncode == 0, build.stdout + build.stderr
+    # Both packages, in dependency order: the interfaces before the Python package.
+    order = [line.split()[-1] for line in build.stdout.splitlines()
+             if line.startswith('Starting >>>')]
+    assert order.index('aeroassist_msgs') < order.index(PACKAGE), build.stdout
+    assert ('tf2_msgs' in order) == (len(base_paths) == 3), build.stdout
+    msgs = ws / 'install' / 'aeroassist_msgs'
+    assert (msgs / 'share' / 'aeroassist_msgs' / 'msg' / 'VehicleState.msg').is_file()
+    assert (msgs / 'share' / 'aeroassist_msgs' / 'action' / 'PlanPlaneChange.action').is_file()
+    assert next((msgs / 'lib').glob('python3*/site-packages/aeroassist_msgs/msg/__init__.py'))
     prefix = ws / 'install' / PACKAGE
     for name in _installed_entry_points():
         exe = prefix / 'lib' / PACKAGE / name
@@ -79,8 +101,14 @@ def test_colcon_build_and_test_in_a_scratch_workspace(tmp_path):
         assert (share / rel).is_file(), f'{rel} not installed under share/{PACKAGE}/'
 
     # The installed executable runs from the install tree (as `ros2 run` would start it).
-    site = next((prefix / 'lib').glob('python3*/site-packages'))
-    run_env = dict(env, PYTHONPATH=str(site), AEROASSIST_CONFIG_DIR='')
+    installed = sorted(p for p in (ws / 'install').iterdir() if (p / 'share').is_dir())
+    sites = [str(s) for p in installed for s in (p / 'lib').glob('python3*/site-packages')]
+    libs = [str(p / 'lib') for p in installed]
+    # What `source install/setup.bash` sets: the workspace's prefixes before the underlay.
+    run_env = dict(env, PYTHONPATH=os.pathsep.join(sites), AEROASSIST_CONFIG_DIR='',
+                   AMENT_PREFIX_PATH=os.pathsep.join([*map(str, installed), str(underlay)]),
+                   LD_LIBRARY_PATH=os.pathsep.join(
+                       [*libs, os.environ.get('LD_LIBRARY_PATH', '')]))
     listing = subprocess.run([str(prefix / 'lib' / PACKAGE / 'aeroassist'), 'scenarios'],
                              cwd=tmp_path, env=run_env, capture_output=True, text=True,
                              timeout=120)
@@ -118,6 +146,24 @@ def test_colcon_build_and_test_in_a_scratch_workspace(tmp_path):
                              capture_output=True, text=True, timeout=120)
     assert results.returncode == 0, results.stdout
     assert '0 errors, 0 failures' in results.stdout
+
+
+def _underlay_without(root: Path, packages: tuple[str, ...]) -> Path:
+    """Make an ament prefix mirroring the venv without ``packages`` (symlinks, no copies)."""
+    venv = BIN.parent
+    (root / 'share' / 'ament_index').mkdir(parents=True)
+    for entry in (venv / 'share').iterdir():
+        if entry.name not in (*packages, 'ament_index'):
+            (root / 'share' / entry.name).symlink_to(entry)
+    for kind in (venv / 'share' / 'ament_index' / 'resource_index').iterdir():
+        target = root / 'share' / 'ament_index' / 'resource_index' / kind.name
+        target.mkdir(parents=True)
+        for marker in kind.iterdir():
+            if marker.name not in packages:
+                (target / marker.name).symlink_to(marker)
+    for name in ('lib', 'include', 'bin'):
+        (root / name).symlink_to(venv / name)
+    return root
 
 
 def test_pip_install_puts_data_files_and_scripts_in_the_prefix(tmp_path):

@@ -400,3 +400,22 @@ def test_wgs84_geodetic_analytic_points_and_round_trips():
         np.testing.assert_allclose(cv.ecef_from_geodetic(lat, lon, h), r, rtol=0, atol=1e-6)
     with pytest.raises(ValueError, match='r_E_m'):
         cv.geodetic_from_ecef([math.nan, 0.0, 0.0])
+
+
+def test_flight_outputs_codec_puts_each_output_in_its_named_field():
+    """The flight vector by name -> FlightOutputs fields; a missing output is NaN, limits set."""
+    from aeroassist_msgs.msg import FlightOutputs
+    names = ['speed', 'altitude', 'heat_rate', 'wall_temperature', 'latitude']
+    values = [7300.25, 75e3, 3.5e5, 1600.5, -0.125]
+    codec = cv.flight_outputs_codec(names, 5e5, 1666.0)
+    msg = deserialize_message(codec.encode_outputs(2_500_000_001, values), FlightOutputs)
+    assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (2, 500_000_001)
+    assert msg.header.frame_id == 'earth'
+    assert [getattr(msg, n) for n in names] == values
+    assert (msg.heat_rate_limit, msg.wall_temperature_limit) == (5e5, 1666.0)
+    assert math.isnan(msg.mach) and math.isnan(msg.knudsen)
+    # The codec's buffer is reused: the next message carries its own values only.
+    again = deserialize_message(codec.encode_outputs(0, [v * 2 for v in values]), FlightOutputs)
+    assert again.speed == 2 * 7300.25 and math.isnan(again.mach)
+    with pytest.raises(ValueError, match=r"\['airspeed'\] have no field"):
+        cv.flight_outputs_codec(['speed', 'airspeed'], 5e5, 1666.0)

@@ -18,8 +18,8 @@ import json
 from pathlib import Path
 import re
 
-__all__ = ['DEFINITION_SEPARATOR', 'leading_stamp', 'message_definition', 'split_type_name',
-           'type_hash']
+__all__ = ['DEFINITION_SEPARATOR', 'float64_fields', 'leading_stamp', 'message_definition',
+           'split_type_name', 'type_hash']
 
 #: Separator rosbag2 puts before each dependency of a message definition.
 DEFINITION_SEPARATOR = '=' * 80 + '\n'
@@ -153,3 +153,20 @@ def leading_stamp(type_name: str) -> bool:
             continue  # a constant (TYPE NAME=VALUE)
         return line.split()[0] in ('std_msgs/Header', 'Header', 'builtin_interfaces/Time')
     return False
+
+
+def float64_fields(definition: str) -> tuple[str, ...]:
+    """
+    Names of the top-level scalar ``float64`` fields of a ``ros2msg`` definition, in order.
+
+    ``definition`` is the full text rosbag2 stores (the type's own part comes before the first
+    separator); constants, arrays and fields of other types are left out. A bag's typed vector
+    messages (e.g. ``aeroassist_msgs/msg/FlightOutputs``) are read by these names without the
+    message package.
+    """
+    names = []
+    for raw in definition.split(DEFINITION_SEPARATOR, 1)[0].splitlines():
+        words = raw.split('#', 1)[0].split()
+        if len(words) >= 2 and words[0] == 'float64' and '=' not in raw.split('#', 1)[0]:
+            names.append(words[1])
+    return tuple(names)

@@ -13,7 +13,10 @@ the same way for both. Mapping from the topics of the graph (docs/ros.md):
     The 14 rigid-body states of ``state/vector`` at those steps; the state that follows the
     last of them (for a finished run the state at the end, t_n) and its time.
 ``state/<name>``, ``derived/heat_rate``, ``derived/wall_temperature``
-    ``state/flight`` at the same stamps.
+    ``state/flight`` at the same stamps: an ``aeroassist_msgs/msg/FlightOutputs`` (its float64
+    fields by name, read from the definition stored in the bag; the run-constant limits
+    ``heat_rate_limit`` and ``wall_temperature_limit`` are not histories) or, in bags recorded
+    before the interface package, a ``sensor_msgs/msg/JointState`` (``name`` and ``position``).
 ``control/<name>``
     ``controls``: ``thrust``, ``elevator``, ``aileron``, ``rudder`` and ``throttle`` or
     ``pulse_frequency``.
@@ -34,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from .definitions import float64_fields
 from .reader import BagReader
 from .status import NodeStatus, statuses_of_diagnostic_array
 from ..core.dynamics.rigid_body import RIGID_BODY_STATES
@@ -66,16 +70,30 @@ class GraphBag:
     profile: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
 
 
+#: Fields of typed vector messages that are run constants, not histories.
+_CONSTANT_FIELDS = frozenset({'heat_rate_limit', 'wall_temperature_limit'})
+
+
 class _Vectors:
-    """Named-vector messages of one topic: their names, stamps [ns] and values (rows)."""
+    """
+    Named-vector messages of one topic: their names, stamps [ns] and values (rows).
+
+    A message is a ``sensor_msgs/JointState`` (names in ``name``, values in ``position``) or a
+    typed message whose float64 fields are the values (``fields``: their names, from the
+    definition stored in the bag).
+    """
 
     def __init__(self, topic: str) -> None:
         self.topic = topic
         self.names: list[str] | None = None
         self.stamps: list[int] = []
         self.rows: list[Any] = []
+        self.fields: tuple[str, ...] = ()
 
     def add(self, msg: Any) -> None:
+        if not hasattr(msg, 'name') and self.fields:
+            self._add_typed(msg)
+            return
         names = list(msg.name)
         if self.names is None:
             self.names = names
@@ -84,6 +102,12 @@ class _Vectors:
                              f'then {names}')
         self.stamps.append(int(msg.header.stamp.sec) * _NS_PER_S + int(msg.header.stamp.nanosec))
         self.rows.append(msg.position)
+
+    def _add_typed(self, msg: Any) -> None:
+        if self.names is None:
+            self.names = [name for name in self.fields if name not in _CONSTANT_FIELDS]
+        self.stamps.append(int(msg.header.stamp.sec) * _NS_PER_S + int(msg.header.stamp.nanosec))
+        self.rows.append([getattr(msg, name) for name in self.names])
 
     def by_stamp(self) -> dict[int, int]:
         return {stamp: i for i, stamp in enumerate(self.stamps)}
@@ -133,6 +157,9 @@ def read_graph_bag(bag: str | os.PathLike[str], namespace: str = '') -> GraphBag
         counts = {name: info.message_count for name, info in reader.topics.items()}
         complete = reader.complete
         wanted = [t for t in topics.values() if t in counts]
+        for name, full in topics.items():
+            if name in vectors and full in counts:
+                vectors[name].fields = float64_fields(reader.topics[full].definition)
         by_topic = {full: name for name, full in topics.items()}
         for message in reader.messages(wanted):
             name = by_topic[message.topic]

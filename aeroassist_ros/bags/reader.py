@@ -58,6 +58,8 @@ class TopicInfo:
     offered_qos_profiles: list[dict[str, Any]]
     #: RIHS01 type hash (``topic_type_hash``), empty when unknown.
     type_hash: str
+    #: The message definition stored in the bag (the schema's text), empty when none.
+    definition: str = ''
 
 
 @dataclasses.dataclass(frozen=True)
@@ -247,7 +249,8 @@ class BagReader:
                 message_encoding=channel.message_encoding,
                 schema_encoding=schema.encoding if schema else '',
                 offered_qos_profiles=list(yaml.safe_load(qos_text) or []) if qos_text else [],
-                type_hash=channel.metadata.get('topic_type_hash', ''))
+                type_hash=channel.metadata.get('topic_type_hash', ''),
+                definition=schema.data.decode('utf-8', 'replace') if schema else '')
         return out
 
     @property

@@ -69,8 +69,9 @@ TOPICS: dict[str, Topic] = {t.name: t for t in (
           'pose of base_link (body FLU) in earth (ECEF), Earth-relative twist in base_link'),
     Topic('state/navsat', 'sensor_msgs/msg/NavSatFix', 'view', 'dynamics',
           'WGS-84 geodetic latitude, longitude (deg) and ellipsoidal height (m) of r_BE_E'),
-    Topic('state/flight', 'sensor_msgs/msg/JointState', 'view', 'dynamics',
-          'every rigid-body model output (SI, rad) plus heat_rate W/m^2 and wall_temperature K'),
+    Topic('state/flight', 'aeroassist_msgs/msg/FlightOutputs', 'view', 'dynamics',
+          'every rigid-body model output (SI, rad) plus heat_rate W/m^2 and wall_temperature K '
+          'and their limits, by field name'),
     Topic('guidance/profile', 'trajectory_msgs/msg/JointTrajectory', 'latched',
           'trajectory_planner', 'desired laws sampled: values, rates, time_from_start'),
     Topic('guidance/path', 'nav_msgs/msg/Path', 'latched', 'trajectory_planner',

@@ -15,6 +15,7 @@ behind it hold one kind each:
 - :mod:`.frames` -- body FRD <-> FLU, local NED <-> ENU, ROS orientations ``(x, y, z, w)`` built
   on the core's quaternion of a direction-cosine matrix;
 - :mod:`.vectors` -- named vectors (controls, flight state) <-> ``sensor_msgs/JointState``;
+- :mod:`.flight` -- the core's flight vector -> ``aeroassist_msgs/FlightOutputs``;
 - :mod:`.profiles` -- sampled profiles <-> ``trajectory_msgs/JointTrajectory``;
 - :mod:`.state` -- vehicle state -> ``nav_msgs/Odometry`` (and back), planned positions ->
   ``nav_msgs/Path`` of ECEF poses;
@@ -30,6 +31,8 @@ Message layouts: DESIGN.md section 2, "Messages".
 
 from .checks import check_rotation, finite_array, finite_scalar, finite_vector3
 from .codec import clock_codec, FixedLayoutCodec, joint_state_codec, JointStateCodec, stamp_of_cdr
+from .flight import (FLIGHT_LIMIT_FIELDS, FLIGHT_OUTPUT_FIELDS, flight_outputs_codec,
+                     FlightOutputsCodec)
 from .frames import (BODY_FRAME, dcm_from_ros_quaternion, EARTH_FRAME, ENU_FROM_NED,
                      enu_from_ned, FLU_FROM_FRD, flu_from_frd, frd_from_flu, ned_from_enu,
                      orientation_enu_from_ned, ros_quaternion_from_dcm)
@@ -62,6 +65,7 @@ __all__ = [
     'navsat_from_position', 'position_from_navsat', 'geodetic_from_ecef',
     'ecef_from_geodetic', 'WGS84_A_M', 'WGS84_F', 'WGS84_E2',
     'stamp_of_cdr', 'FixedLayoutCodec', 'JointStateCodec', 'joint_state_codec', 'clock_codec',
+    'FLIGHT_OUTPUT_FIELDS', 'FLIGHT_LIMIT_FIELDS', 'FlightOutputsCodec', 'flight_outputs_codec',
     'ODOMETRY_VALUES', 'odometry_values', 'odometry_values_of_state', 'odometry_codec',
     'NAVSAT_VALUES', 'navsat_values', 'navsat_codec',
     'path_from_positions', 'positions_from_path',

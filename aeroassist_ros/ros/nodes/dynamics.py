@@ -106,13 +106,15 @@ class StateViews:
         self._flight_outputs = FlightOutputs(model, vehicle)
         self.names = list(self._flight_outputs.names)
         self._earth_rate = model.earth.rotation_rate_rad_s
-        self._flight = convert.joint_state_codec(self.names)
+        heating = vehicle.heating
+        self._flight = convert.flight_outputs_codec(self.names, heating.heat_rate_limit_W_m2,
+                                                    heating.wall_temperature_limit_K)
         self._odometry = convert.odometry_codec()
         self._navsat = convert.navsat_codec()
 
     def messages(self, x: np.ndarray, t_ns: int) -> tuple[bytes, bytes, bytes]:
         """Serialize (state/flight, state/odometry, state/navsat) of state ``x``, stamped t_ns."""
-        flight = self._flight.encode(t_ns, self._flight_outputs(x))
+        flight = self._flight.encode_outputs(t_ns, self._flight_outputs(x))
         odometry = self._odometry.encode(t_ns, convert.odometry_values_of_state(
             x, earth_rate_rad_s=self._earth_rate))
         # NavSatFix: WGS-84 geodetic coordinates of the ECEF position (state/flight keeps the
