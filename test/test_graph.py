@@ -141,12 +141,19 @@ def test_the_bag_reads_back_identically_with_three_readers(runs):
     bag = runs['case1_onoff'] / 'graph' / 'bag'
     topics = ('/state/vector', '/controls', '/state/flight', '/guidance/commands')
 
+    from aeroassist_ros.ros.convert import FLIGHT_OUTPUT_FIELDS
+
     def rows(messages):
         out = {}
         for topic, msg in messages:
-            if topic in topics:
-                out.setdefault(topic, []).append((_stamp(msg), tuple(msg.name),
-                                                  tuple(float(v) for v in msg.position)))
+            if topic not in topics:
+                continue
+            if hasattr(msg, 'name'):  # sensor_msgs/JointState
+                names, values = tuple(msg.name), tuple(float(v) for v in msg.position)
+            else:  # aeroassist_msgs/FlightOutputs, field by field
+                names = FLIGHT_OUTPUT_FIELDS
+                values = tuple(float(getattr(msg, name)) for name in names)
+            out.setdefault(topic, []).append((_stamp(msg), names, values))
         return out
 
     with BagReader(bag) as reader:
@@ -202,7 +209,8 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
                                    rtol=1e-12, atol=1e-9)
         flight = by_topic['/state/flight'][stamp]
         # aeroassist_msgs/FlightOutputs: the outputs by field name, with the vehicle's limits.
-        values = {name: getattr(flight, name) for name in ('longitude', 'latitude', 'altitude')}
+        from aeroassist_ros.ros.convert import FLIGHT_OUTPUT_FIELDS
+        values = {name: getattr(flight, name) for name in FLIGHT_OUTPUT_FIELDS}
         assert (flight.heat_rate_limit, flight.wall_temperature_limit) == (50e4, 1666.0)
         assert 0 < flight.heat_rate < flight.heat_rate_limit and flight.header.frame_id == 'earth'
         navsat = by_topic['/state/navsat'][stamp]

@@ -65,13 +65,18 @@ class FlightOutputsCodec(FixedLayoutCodec):
         self._row = np.full(len(FLIGHT_OUTPUT_FIELDS), np.nan)
         self._row[len(outputs):] = (float(heat_rate_limit_W_m2), float(wall_temperature_limit_K))
         self._given = self._take >= 0
+        #: The flight vector is the message's field order (the core's order: a slice copy).
+        self._in_order = self.names == outputs
         super().__init__(_flight_message, len(FLIGHT_OUTPUT_FIELDS))
 
     def encode_outputs(self, t_ns: int, values: Any) -> bytes:
         """Serialize the flight vector ``values`` (in ``names`` order) stamped ``t_ns`` [ns]."""
         row = self._row
-        row[:self._take.size][self._given] = np.asarray(values, dtype=float)[
-            self._take[self._given]]
+        if self._in_order:
+            row[:self._take.size] = values
+        else:
+            row[:self._take.size][self._given] = np.asarray(values, dtype=float)[
+                self._take[self._given]]
         return self.encode(t_ns, row)
 
 
