@@ -28,6 +28,8 @@ from rclpy.serialization import deserialize_message, serialize_message
 from rosbags.rosbag2 import Reader as RosbagsReader
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
+#: Distribution-dependent (generated for each ROS 2 distribution): run on Kilted too.
+pytestmark = pytest.mark.ros
 ROOT = Path(__file__).resolve().parents[1]
 INTERFACES = ROOT / 'interfaces'
 #: The type hash of ``tf2_msgs/msg/TFMessage`` in ROS 2 Jazzy and Kilted (REP-2011 RIHS01).
