@@ -897,3 +897,16 @@ def test_an_optimal_plan_crosses_the_wire_bit_for_bit():
     assert not np.array_equal(durations, time_s)  # what the exact `time` joint is for
     with pytest.raises(ValueError, match='lacks the plan profiles'):
         contract.plan_from_joints({'time': time_s})
+
+
+def test_the_api_reads_a_graph_bag_into_the_run_of_its_directory(runs):
+    """``api.load_run`` of the bag alone gives the histories the graph run wrote (same keys)."""
+    from aeroassist_ros import api
+    directory = runs['case1'] / 'graph'
+    from_bag = api.load_run(directory / 'bag')
+    written = read_histories(directory / 'histories.npz')
+    assert set(written) <= set(from_bag.histories)
+    for key, values in written.items():
+        np.testing.assert_array_equal(from_bag.histories[key], values, err_msg=key)
+    assert from_bag.propellant_fraction == pytest.approx(
+        json.loads((directory / 'summary.json').read_text())['propellant_fraction'], rel=1e-12)
