@@ -152,12 +152,13 @@ def test_a_full_disk_at_the_end_of_a_core_only_run_is_one_line(tmp_path, monkeyp
     """The run is done but its files do not fit: exit 1, the file and the reason, no traceback."""
     import errno
     from aeroassist_ros import cli
-    from aeroassist_ros.core.mission import runner
+    from aeroassist_ros.core.mission import histories
 
     def full(path, histories):
         Path(path).write_bytes(b'PK')  # what a full disk leaves of the file
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
-    monkeypatch.setattr(runner, 'write_histories', full)
+    # The function that writes the file, where it is defined (the API's save reads it there).
+    monkeypatch.setattr(histories, 'write_histories', full)
     code = cli.main(['run', 'case1', '--core-only', '--set', 'inverse.duration_s=0.5',
                      '--out', str(tmp_path / 'out'), '--quiet', '--no-report'])
     assert code == 1
