@@ -52,11 +52,11 @@ from .core.models.vehicle import Vehicle
 from .core.planner.problems.plane_change import (Impulse, PlaneChangeConfig, PlaneChangeResult,
                                                  PlaneChangeUnreachable, PROFILE_UNITS,
                                                  ReintegrationCheck, ThrustArc)
-from .core.planner.solve import PlannerError
+from .core.planner.solve import IterationReport, PlannerError
 
 __all__ = ['AnalysisError', 'ConfigError', 'DEFAULT_SCENARIO', 'DEFAULT_VEHICLE', 'InverseError',
-           'Plan', 'PlaneChangeUnreachable', 'PlannerError', 'Run', 'Scenario', 'Series',
-           'Vehicle', 'change_scenario', 'change_vehicle', 'list_scenarios', 'load_plan',
+           'IterationReport', 'Plan', 'PlaneChangeUnreachable', 'PlannerError', 'Run', 'Scenario',
+           'Series', 'Vehicle', 'change_scenario', 'change_vehicle', 'list_scenarios', 'load_plan',
            'load_run', 'load_scenario', 'load_vehicle', 'plan', 'planner_settings', 'run']
 
 #: Scenario of :func:`run` without one (the main job, as ``aeroassist run``).
@@ -298,7 +298,9 @@ class Plan:
 
 def plan(delta_i_deg: float | None = None, *, vehicle: Vehicle | str = DEFAULT_VEHICLE,
          settings: PlaneChangeConfig | str | os.PathLike[str] | None = None,
-         changes: Changes = None, check: bool = True, **sections: Any) -> Plan:
+         changes: Changes = None, check: bool = True,
+         on_iteration: Callable[[str, IterationReport], Any] | None = None,
+         **sections: Any) -> Plan:
     """
     Plan the minimum-propellant aeroassisted plane change (``aeroassist plan``).
 
@@ -314,6 +316,10 @@ def plan(delta_i_deg: float | None = None, *, vehicle: Vehicle | str = DEFAULT_V
     check
         Re-integrate the plan with the independent propagator (and refine the mesh while it
         misses the target orbit); ``False`` is ``aeroassist plan --no-check``.
+    on_iteration
+        Called at every IPOPT iteration with the solve's name and its
+        :class:`~aeroassist_ros.core.planner.solve.IterationReport` (iteration, objective,
+        constraint violation); a true return value stops that solve.
 
     Raises
     ------
@@ -329,7 +335,8 @@ def plan(delta_i_deg: float | None = None, *, vehicle: Vehicle | str = DEFAULT_V
         config = config.with_overrides({'delta_i_deg': delta_i_deg}, source='delta_i_deg')
     if not isinstance(vehicle, Vehicle):
         vehicle = load_vehicle(vehicle)
-    result = PlaneChangePlanner(config, vehicle).solve(config.delta_i_deg, validate=check)
+    result = PlaneChangePlanner(config, vehicle).solve(config.delta_i_deg, validate=check,
+                                                       on_iteration=on_iteration)
     return _plan_of(result, config)
 
 

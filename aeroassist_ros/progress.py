@@ -58,6 +58,7 @@ class Progress:
         self.terminal = bool(isatty()) if terminal is None and isatty is not None else bool(
             terminal)
         self.phase_name = ''
+        self.detail_text = ''
         self.done_s = 0.0
         self._phase_started = time.monotonic()
         self._phase_done_s = 0.0
@@ -89,6 +90,8 @@ class Progress:
     def line(self) -> str:
         """Describe the progress in one line: phase, sim time, steps/s, ETA."""
         parts = [self.phase_name or 'running']
+        if self.detail_text:
+            parts.append(self.detail_text)
         if self.total_s:
             parts.append(f't = {self.done_s:.1f} / {self.total_s:.1f} s '
                          f'({100.0 * self.done_s / self.total_s:.0f} %)')
@@ -112,6 +115,7 @@ class Progress:
         """
         with self._lock:
             self.phase_name = name
+            self.detail_text = ''
             self._counting = total_s is not None
             if total_s is not None:
                 self.total_s = float(total_s)
@@ -160,6 +164,18 @@ class Progress:
             if now - self._last_line >= self.period_s:
                 self._last_line = now
                 self._print(f'[aeroassist] {self.line()}')
+
+    def detail(self, text: str) -> None:
+        """
+        Show ``text`` beside the phase until the next phase (e.g. the solver's iteration).
+
+        On a terminal it is the bar's postfix, refreshed with the clock; elsewhere it is part of
+        the periodic line (:meth:`line`). Nothing is printed for it on its own.
+        """
+        with self._lock:
+            self.detail_text = text
+            if self._bar is not None and not self.quiet:
+                self._bar.set_postfix_str(text, refresh=False)
 
     def write(self, text: str) -> None:
         """Print a message line without breaking the bar (nothing when quiet)."""

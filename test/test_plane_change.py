@@ -350,3 +350,18 @@ def test_an_ipopt_restoration_failure_is_reported_with_its_status(monkeypatch, t
     assert len(lines) == 1 and lines[0].startswith('aeroassist plan: '), captured.err
     assert 'Restoration_Failed' in lines[0]
     assert not any((tmp_path / 'plan').iterdir())
+
+
+def test_every_solve_of_a_plan_reports_its_ipopt_iterations(planner, plan5):
+    """A plan names each solve's iterations; reporting them changes no number of the plan."""
+    seen: dict[str, list] = {}
+    reported = planner.solve(5.0, on_iteration=lambda name, report:
+                             seen.setdefault(name, []).append(report))
+    assert 'start: sustained glide' in seen
+    assert set(seen) == set(plan5.iterations)
+    for name, count in plan5.iterations.items():
+        assert [r.iteration for r in seen[name]] == list(range(count + 1)), name
+    np.testing.assert_array_equal(reported.solution.decision, plan5.solution.decision)
+    assert reported.propellant_fraction == plan5.propellant_fraction
+    with pytest.raises(PlaneChangeUnreachable, match='User_Requested_Stop'):
+        planner.solve(5.0, on_iteration=lambda name, report: report.iteration >= 2)

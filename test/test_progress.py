@@ -55,3 +55,21 @@ def test_the_commands_have_quiet():
         result = subprocess.run([sys.executable, '-m', 'aeroassist_ros.cli', *command],
                                 capture_output=True, text=True, timeout=60)
         assert result.returncode == 0 and '--quiet' in result.stdout, result.stderr
+
+
+def test_a_detail_joins_the_line_until_the_next_phase():
+    """The planner's IPOPT iteration is shown with its phase; a new phase clears it."""
+    stream = io.StringIO()
+    with Progress(stream=stream, period_s=0.0) as progress:
+        progress.phase('planning (IPOPT)')
+        progress.detail('final mesh: IPOPT iteration 12, objective 0.2179')
+        assert progress.line().startswith(
+            'planning (IPOPT), final mesh: IPOPT iteration 12, objective 0.2179, ')
+        progress.phase('writing')
+        assert progress.line().startswith('writing, ')
+    bar = io.StringIO()
+    with Progress(stream=bar, terminal=True) as progress:
+        progress.phase('planning (IPOPT)')
+        progress.detail('start: sustained glide: IPOPT iteration 3')
+        progress.update(0.0)
+    assert 'IPOPT iteration 3' in bar.getvalue()

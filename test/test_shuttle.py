@@ -6,7 +6,8 @@ import functools
 import math
 
 from aeroassist_ros.core.config.params import ConfigError
-from aeroassist_ros.core.planner import continuation, MultipleShooting, OcpSolver, RadauCollocation
+from aeroassist_ros.core.planner import (continuation, MultipleShooting, OcpSolver, PlannerError,
+                                         RadauCollocation)
 from aeroassist_ros.core.planner.problems import shuttle
 from aeroassist_ros.core.planner.problems.shuttle import final_latitude_deg, ShuttleSettings
 import casadi as ca
@@ -172,3 +173,22 @@ def test_settings_are_validated():
         ShuttleSettings(bank_angle_min_deg=10.0, bank_angle_max_deg=1.0)
     with pytest.raises(ConfigError, match='guess_final_time_s'):
         ShuttleSettings(guess_final_time_s=9000.0)
+
+
+def test_every_ipopt_iteration_is_reported_and_a_request_stops_the_solve():
+    """``on_iteration`` sees every iterate; True stops IPOPT; reporting changes no iterate."""
+    problem = shuttle.shuttle_problem()
+    solver = OcpSolver(problem, RadauCollocation(intervals=20, degree=3))
+    guess = shuttle.shuttle_guess(problem)
+    reports = []
+    solution = solver.solve(guess, on_iteration=reports.append)
+    assert [r.iteration for r in reports] == list(range(solution.iterations + 1))
+    assert reports[-1].objective == pytest.approx(solution.objective, rel=1e-12)
+    assert reports[-1].constraint_violation == pytest.approx(solution.constraint_violation,
+                                                             abs=1e-12)
+    assert reports[0].constraint_violation > 1e3 * reports[-1].constraint_violation
+    np.testing.assert_array_equal(solver.solve(guess).decision, solution.decision)
+    with pytest.raises(PlannerError) as stopped:
+        solver.solve(guess, on_iteration=lambda report: report.iteration >= 3)
+    assert stopped.value.status == 'User_Requested_Stop'
+    assert stopped.value.iterations == 3

@@ -189,7 +189,11 @@ def run(args: argparse.Namespace) -> int:
     try:
         with Progress(quiet=args.quiet) as progress:
             progress.phase(f'planning the {config.delta_i_deg:g} deg plane change (IPOPT{check})')
-            planned = api.plan(vehicle=vehicles[0], settings=config, check=not args.no_check)
+            planned = api.plan(vehicle=vehicles[0], settings=config, check=not args.no_check,
+                               on_iteration=lambda name, report: progress.detail(
+                                   f'{name}: IPOPT iteration {report.iteration}, objective '
+                                   f'{report.objective:.6g}, constraint violation '
+                                   f'{report.constraint_violation:.1e}'))
     except api.PlannerError as error:   # PlaneChangeUnreachable too
         print(f'aeroassist plan: {error}', file=sys.stderr)
         return 3

@@ -12,7 +12,7 @@ ever returned as if it were a solution.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 import dataclasses
 import math
 import time
@@ -28,7 +28,8 @@ from .transcription import (DiscreteProblem, make_transcription, RadauCollocatio
 from ..config.params import Config, param
 
 
-__all__ = ['IpoptSettings', 'OcpSolver', 'PlannerError', 'PlannerSettings', 'solve_ocp']
+__all__ = ['IpoptSettings', 'IterationReport', 'OcpSolver', 'PlannerError', 'PlannerSettings',
+           'solve_ocp']
 
 #: IPOPT statuses that are always a converged solution.
 CONVERGED = ('Solve_Succeeded',)
@@ -131,6 +132,61 @@ class PlannerError(RuntimeError):
 GuessLike = InitialGuess | OcpSolution
 
 
+@dataclasses.dataclass(frozen=True)
+class IterationReport:
+    """
+    One IPOPT iteration, as reported to an ``on_iteration`` function of :meth:`OcpSolver.solve`.
+
+    Attributes
+    ----------
+    iteration
+        IPOPT's iteration counter (0 = the starting point) within this solve.
+    objective
+        The objective at the iterate, in the problem's units (the scaled objective times
+        ``objective_scale``).
+    constraint_violation
+        Largest violation of a scaled constraint at the iterate (the NLP's ``g`` against its
+        bounds), as in :attr:`OcpSolution.constraint_violation`.
+
+    """
+
+    iteration: int
+    objective: float
+    constraint_violation: float
+
+
+class _IterationCallback(ca.Callback):
+    """CasADi's ``iteration_callback`` of an nlpsol: forwards each iterate to a Python function."""
+
+    def __init__(self, name: str, n_x: int, n_g: int, n_p: int,
+                 handler: Callable[[Mapping[str, np.ndarray]], bool]) -> None:
+        ca.Callback.__init__(self)
+        self._sizes = {'x': n_x, 'lam_x': n_x, 'g': n_g, 'lam_g': n_g, 'lam_p': n_p, 'f': 1}
+        self._handler = handler
+        self.construct(name, {})
+
+    def get_n_in(self) -> int:
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_name_in(self, i: int) -> str:
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i: int) -> str:
+        return 'stop'
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        n = self._sizes.get(ca.nlpsol_out(i), 0)
+        return ca.Sparsity.dense(n, 1) if n else ca.Sparsity(0, 0)
+
+    def eval(self, arg: Any) -> list[Any]:  # noqa: A003 (the method CasADi calls)
+        values = {ca.nlpsol_out(i): np.asarray(a, dtype=float).reshape(-1)
+                  for i, a in enumerate(arg)}
+        return [1 if self._handler(values) else 0]
+
+
 class OcpSolver:
     """
     IPOPT solver of one problem under one transcription, built once and reusable.
@@ -144,6 +200,10 @@ class OcpSolver:
         :class:`~.transcription.MultipleShooting`.
     settings
         IPOPT options.
+    ipopt_options
+        Further ``nlpsol`` options over those of ``settings`` (e.g. IPOPT's warm-start ones).
+    name
+        Name of the CasADi solver function (default from the problem's name).
 
     Attributes
     ----------
@@ -156,7 +216,9 @@ class OcpSolver:
 
     def __init__(self, problem: OptimalControlProblem,
                  transcription: Transcription | None = None,
-                 settings: IpoptSettings | None = None) -> None:
+                 settings: IpoptSettings | None = None, *,
+                 ipopt_options: Mapping[str, Any] | None = None,
+                 name: str | None = None) -> None:
         start = time.perf_counter()
         self.problem = problem
         self.transcription = transcription or RadauCollocation()
@@ -164,10 +226,34 @@ class OcpSolver:
         self.nlp: DiscreteProblem = self.transcription.discretize(problem)
         self.discretize_time_s = time.perf_counter() - start
         nlp = self.nlp
-        self._solver = ca.nlpsol(function_name(f'planner {problem.name}'), 'ipopt',
+        # The iteration hook is always installed (IPOPT's intermediate callback reads the
+        # iterate, it changes no iterate); it calls the function given to the running solve.
+        self._on_iteration: Callable[[IterationReport], Any] | None = None
+        self._iteration = 0
+        self._callback = _IterationCallback(
+            function_name(f'planner {problem.name} iterations'), nlp.w.numel(), nlp.g.numel(),
+            nlp.c.numel(), self._report_iteration)
+        options = dict(self.settings.ipopt_options(), **(ipopt_options or {}),
+                       iteration_callback=self._callback)
+        self._solver = ca.nlpsol(name or function_name(f'planner {problem.name}'), 'ipopt',
                                  {'x': nlp.w, 'f': nlp.objective, 'g': nlp.g, 'p': nlp.c},
-                                 self.settings.ipopt_options())
+                                 options)
         self.build_time_s = time.perf_counter() - start
+
+    def _report_iteration(self, values: Mapping[str, np.ndarray]) -> bool:
+        """Pass one iterate to the running solve's ``on_iteration``; True stops IPOPT."""
+        iteration = self._iteration
+        self._iteration += 1
+        if self._on_iteration is None:
+            return False
+        nlp = self.nlp
+        g = values['g']
+        excess = np.maximum(np.maximum(nlp.lbg - g, g - nlp.ubg), 0.0) if g.size else g
+        report = IterationReport(
+            iteration=iteration,
+            objective=float(values['f'][0]) * self.problem.objective_scale,
+            constraint_violation=float(np.max(excess)) if excess.size else 0.0)
+        return bool(self._on_iteration(report))
 
     @classmethod
     def from_settings(cls, problem: OptimalControlProblem,
@@ -196,9 +282,15 @@ class OcpSolver:
                              f'OcpSolution, got {type(guess).__name__}')
         return self.nlp.pack(guess)
 
-    def solve(self, guess: GuessLike, constants: Mapping[str, float] | None = None) -> OcpSolution:
+    def solve(self, guess: GuessLike, constants: Mapping[str, float] | None = None,
+              on_iteration: Callable[[IterationReport], Any] | None = None) -> OcpSolution:
         """
         Run IPOPT from ``guess`` with the given constants (defaults for those not named).
+
+        ``on_iteration``, if given, is called with an :class:`IterationReport` at every IPOPT
+        iteration (the starting point included); a true return value stops IPOPT at that
+        iteration, which then raises :class:`PlannerError` with status
+        ``User_Requested_Stop``.
 
         Raises
         ------
@@ -214,7 +306,7 @@ class OcpSolver:
         args: dict[str, Any] = {'x0': w0, 'lbx': nlp.lbw, 'ubx': nlp.ubw, 'lbg': nlp.lbg,
                                 'ubg': nlp.ubg, 'p': c}
         start = time.perf_counter()
-        out = self._solver(**args)
+        out = self._run(args, on_iteration)
         wall = time.perf_counter() - start
         stats = self._solver.stats()
         status = str(stats.get('return_status', 'unknown'))
@@ -230,6 +322,15 @@ class OcpSolver:
                 f'{solution.constraint_violation:.3g} (worst: {worst[0]} {worst[1]:.3g})',
                 status, iterations, solution)
         return solution
+
+    def _run(self, args: Mapping[str, Any],
+             on_iteration: Callable[[IterationReport], Any] | None) -> Any:
+        """Call the IPOPT solver function with ``on_iteration`` receiving its iterations."""
+        self._on_iteration, self._iteration = on_iteration, 0
+        try:
+            return self._solver(**args)
+        finally:
+            self._on_iteration = None
 
     def _solution(self, out: Mapping[str, Any], constants: np.ndarray, status: str,
                   iterations: int, wall: float, stats: Mapping[str, Any]) -> OcpSolution:

@@ -12,7 +12,6 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any
 
-import casadi as ca
 import numpy as np
 
 from .config import PlaneChangeConfig
@@ -20,7 +19,7 @@ from .guess import plane_change_guess
 from .problem import CORRECTION_NAMES, plane_change_problem
 from .result import assemble_result, reintegrate
 from ...ocp import InitialGuess, OptimalControlProblem
-from ...solve import IpoptSettings, OcpSolver, PlannerError
+from ...solve import IpoptSettings, IterationReport, OcpSolver, PlannerError
 from ...transcription import TranscriptionSettings
 from ....config.params import ConfigError
 from ....earth.frames import DEFAULT_EARTH, Earth
@@ -44,25 +43,15 @@ class WarmStartSolver(OcpSolver):
 
     def __init__(self, problem: OptimalControlProblem, transcription: Any,
                  settings: IpoptSettings, mu_init: float = 1e-6) -> None:
-        import time as _time
-        start = _time.perf_counter()
-        self.problem = problem
-        self.transcription = transcription
-        self.settings = settings
-        self.nlp = transcription.discretize(problem)
-        self.discretize_time_s = _time.perf_counter() - start
-        options = settings.ipopt_options()
-        options.update({'ipopt.warm_start_init_point': 'yes', 'ipopt.mu_init': mu_init,
-                        'ipopt.warm_start_bound_push': 1e-9,
-                        'ipopt.warm_start_mult_bound_push': 1e-9,
-                        'ipopt.warm_start_slack_bound_push': 1e-9})
-        nlp = self.nlp
-        self._solver = ca.nlpsol('planner_warm_restart', 'ipopt',
-                                 {'x': nlp.w, 'f': nlp.objective, 'g': nlp.g, 'p': nlp.c},
-                                 options)
-        self.build_time_s = _time.perf_counter() - start
+        super().__init__(problem, transcription, settings, name='planner_warm_restart',
+                         ipopt_options={'ipopt.warm_start_init_point': 'yes',
+                                        'ipopt.mu_init': mu_init,
+                                        'ipopt.warm_start_bound_push': 1e-9,
+                                        'ipopt.warm_start_mult_bound_push': 1e-9,
+                                        'ipopt.warm_start_slack_bound_push': 1e-9})
 
-    def solve(self, guess: Any, constants: Mapping[str, float] | None = None) -> Any:
+    def solve(self, guess: Any, constants: Mapping[str, float] | None = None,
+              on_iteration: Callable[[IterationReport], Any] | None = None) -> Any:
         """Re-solve from ``guess`` (an OcpSolution of this transcription) and its multipliers."""
         nlp = self.nlp
         w0 = self.initial_point(guess)
@@ -71,8 +60,9 @@ class WarmStartSolver(OcpSolver):
         c = self.problem.constant_vector(constants)
         import time as _time
         start = _time.perf_counter()
-        out = self._solver(x0=w0, lam_x0=guess.multipliers_x, lam_g0=guess.multipliers_g,
-                           lbx=nlp.lbw, ubx=nlp.ubw, lbg=nlp.lbg, ubg=nlp.ubg, p=c)
+        out = self._run({'x0': w0, 'lam_x0': guess.multipliers_x, 'lam_g0': guess.multipliers_g,
+                         'lbx': nlp.lbw, 'ubx': nlp.ubw, 'lbg': nlp.lbg, 'ubg': nlp.ubg, 'p': c},
+                        on_iteration)
         wall = _time.perf_counter() - start
         stats = self._solver.stats()
         status = str(stats.get('return_status', 'unknown'))
@@ -199,7 +189,8 @@ class PlaneChangePlanner:
 
     def solve(self, delta_i_deg: float | None = None, *, starts: int | None = None,
               warm_start: Any = None, validate: bool = True,
-              transcription: TranscriptionSettings | None = None) -> Any:
+              transcription: TranscriptionSettings | None = None,
+              on_iteration: Callable[[str, IterationReport], Any] | None = None) -> Any:
         """
         Plan the plane change to ``delta_i_deg`` (default: the configuration's Delta i_f).
 
@@ -218,6 +209,12 @@ class PlaneChangePlanner:
             (:func:`~.result.reintegrate`).
         transcription
             Transcription settings (default: the configuration's).
+        on_iteration
+            Called at every IPOPT iteration of every solve of the plan with the solve's name
+            (``start: <guess>``, ``final mesh``, ``coast refinement <k>``, ``mesh <n>``,
+            ``unregularized``) and its :class:`~...solve.IterationReport`; a true return value
+            stops that solve (a stopped start counts as failed, a stopped later solve ends the
+            plan with :class:`PlaneChangeUnreachable`).
 
         Returns
         -------
@@ -255,7 +252,7 @@ class PlaneChangePlanner:
         ipopt_time = 0.0
         for label, guess in candidates.items():
             try:
-                solution = stage.solve(guess, constants)
+                solution = stage.solve(guess, constants, _named(on_iteration, f'start: {label}'))
             except PlannerError as error:
                 attempts[label] = error.status
                 iterations[f'start: {label}'] = error.iterations
@@ -275,19 +272,21 @@ class PlaneChangePlanner:
             if self.config.coast_refinements:
                 constants.update(self.problem.coast_corrections(best))
             try:
-                best = solver.solve(best, constants)
+                best = solver.solve(best, constants, _named(on_iteration, 'final mesh'))
             except PlannerError as error:
                 raise self._unreachable(delta_i, constants, [('fine mesh', error)]) from error
             ipopt_time += best.solve_time_s
             iterations['final mesh'] = best.iterations
             timings['fine_s'] = _time.perf_counter() - start_time - sum(timings.values())
-        best, constants, ipopt_time = self._refine_coasts(solver, best, constants, ipopt_time)
+        best, constants, ipopt_time = self._refine_coasts(solver, best, constants, ipopt_time,
+                                                          on_iteration)
         for k, n in enumerate(self.last_refine_iterations):
             iterations[f'coast refinement {k + 1}'] = n
         unregularized: float | None = None
         if constants['thrust_regularization'] > 0.0:
             try:
-                polished = solver.solve(best, {**constants, 'thrust_regularization': 0.0})
+                polished = solver.solve(best, {**constants, 'thrust_regularization': 0.0},
+                                        _named(on_iteration, 'unregularized'))
                 ipopt_time += polished.solve_time_s
                 unregularized = float(polished.objective)
             except PlannerError:
@@ -320,13 +319,14 @@ class PlaneChangePlanner:
             settings = settings.with_overrides({'intervals': 2 * settings.intervals})
             solver = self.solver(settings)
             try:
-                best = solver.solve(best, constants)
+                best = solver.solve(best, constants,
+                                    _named(on_iteration, f'mesh {settings.intervals}'))
             except PlannerError:
                 break
             ipopt_time += best.solve_time_s
             iterations[f'mesh {settings.intervals}'] = best.iterations
             best, constants, ipopt_time = self._refine_coasts(solver, best, constants,
-                                                              ipopt_time)
+                                                              ipopt_time, on_iteration)
             timings['mesh_refinement_s'] = (_time.perf_counter() - start_time
                                             - sum(timings.values()))
         result.mesh_refinements = refinements
@@ -346,7 +346,9 @@ class PlaneChangePlanner:
         return self._solvers[key]
 
     def _refine_coasts(self, solver: Any, solution: Any, constants: dict[str, float],
-                       ipopt_time: float) -> tuple[Any, dict[str, float], float]:
+                       ipopt_time: float,
+                       on_iteration: Callable[[str, IterationReport], Any] | None = None
+                       ) -> tuple[Any, dict[str, float], float]:
         """
         Make the Kepler coasts consistent with the atmosphere above the interface.
 
@@ -360,7 +362,7 @@ class PlaneChangePlanner:
         tol = self.config.coast_tolerance_m_s
         self.last_coast_changes = []
         self.last_refine_iterations = []
-        for _ in range(self.config.coast_refinements):
+        for k in range(self.config.coast_refinements):
             corrections = self.problem.coast_corrections(solution)
             change = abs(corrections['entry_speed_correction_m_s']
                          - constants['entry_speed_correction_m_s'])
@@ -370,10 +372,11 @@ class PlaneChangePlanner:
             if change < tol and change_r < 1.0:
                 break
             constants = {**constants, **corrections}
+            report = _named(on_iteration, f'coast refinement {k + 1}')
             try:
-                solution = self._warm_solver(solver).solve(solution, constants)
+                solution = self._warm_solver(solver).solve(solution, constants, report)
             except PlannerError:  # fall back to a plain (barrier from scratch) re-solve
-                solution = solver.solve(solution, constants)
+                solution = solver.solve(solution, constants, report)
             ipopt_time += solution.solve_time_s
             self.last_refine_iterations.append(solution.iterations)
         return solution, constants, ipopt_time
@@ -422,3 +425,11 @@ class PlaneChangePlanner:
             f'{p.thrust_max_N:g} N, impulses <= {p.config.impulse_max_m_s:g} m/s per axis. '
             f'IPOPT: {statuses}.{worst}')
         return PlaneChangeUnreachable(message, last.status, last.iterations, last.iterate)
+
+
+def _named(on_iteration: Callable[[str, IterationReport], Any] | None,
+           name: str) -> Callable[[IterationReport], Any] | None:
+    """Return the ``on_iteration`` of one solve: the plan's reporter with its name, or None."""
+    if on_iteration is None:
+        return None
+    return lambda report: on_iteration(name, report)
