@@ -305,13 +305,8 @@ class OcpSolver:
         c = self.problem.constant_vector(constants)
         args: dict[str, Any] = {'x0': w0, 'lbx': nlp.lbw, 'ubx': nlp.ubw, 'lbg': nlp.lbg,
                                 'ubg': nlp.ubg, 'p': c}
-        start = time.perf_counter()
-        out = self._run(args, on_iteration)
-        wall = time.perf_counter() - start
-        stats = self._solver.stats()
-        status = str(stats.get('return_status', 'unknown'))
-        iterations = int(stats.get('iter_count', -1))
-        solution = self._solution(out, c, status, iterations, wall, stats)
+        solution = self._run(args, c, on_iteration)
+        status, iterations = solution.status, solution.iterations
         if not solution.success:
             worst = max(solution.violations.items(), key=lambda kv: kv[1], default=('none', 0.0))
             finite = np.all(np.isfinite(solution.decision)) and math.isfinite(solution.objective)
@@ -323,14 +318,24 @@ class OcpSolver:
                 status, iterations, solution)
         return solution
 
-    def _run(self, args: Mapping[str, Any],
-             on_iteration: Callable[[IterationReport], Any] | None) -> Any:
-        """Call the IPOPT solver function with ``on_iteration`` receiving its iterations."""
+    def _run(self, args: Mapping[str, Any], constants: np.ndarray,
+             on_iteration: Callable[[IterationReport], Any] | None) -> OcpSolution:
+        """
+        Run IPOPT on ``args`` (``nlpsol`` inputs), ``on_iteration`` receiving its iterations.
+
+        Returns the solution with IPOPT's status, converged or not (the callers raise).
+        """
         self._on_iteration, self._iteration = on_iteration, 0
+        start = time.perf_counter()
         try:
-            return self._solver(**args)
+            out = self._solver(**args)
         finally:
             self._on_iteration = None
+        wall = time.perf_counter() - start
+        stats = self._solver.stats()
+        status = str(stats.get('return_status', 'unknown'))
+        iterations = int(stats.get('iter_count', -1))
+        return self._solution(out, constants, status, iterations, wall, stats)
 
     def _solution(self, out: Mapping[str, Any], constants: np.ndarray, status: str,
                   iterations: int, wall: float, stats: Mapping[str, Any]) -> OcpSolution:

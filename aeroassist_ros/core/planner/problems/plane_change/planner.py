@@ -58,19 +58,13 @@ class WarmStartSolver(OcpSolver):
         if w0 is not guess.decision and guess.decision.size != w0.size:
             raise ValueError('WarmStartSolver: the guess is not a solution of this program')
         c = self.problem.constant_vector(constants)
-        import time as _time
-        start = _time.perf_counter()
-        out = self._run({'x0': w0, 'lam_x0': guess.multipliers_x, 'lam_g0': guess.multipliers_g,
-                         'lbx': nlp.lbw, 'ubx': nlp.ubw, 'lbg': nlp.lbg, 'ubg': nlp.ubg, 'p': c},
-                        on_iteration)
-        wall = _time.perf_counter() - start
-        stats = self._solver.stats()
-        status = str(stats.get('return_status', 'unknown'))
-        iterations = int(stats.get('iter_count', -1))
-        solution = self._solution(out, c, status, iterations, wall, stats)
+        solution = self._run({'x0': w0, 'lam_x0': guess.multipliers_x,
+                              'lam_g0': guess.multipliers_g, 'lbx': nlp.lbw, 'ubx': nlp.ubw,
+                              'lbg': nlp.lbg, 'ubg': nlp.ubg, 'p': c}, c, on_iteration)
         if not solution.success:
-            raise PlannerError(f'{self.problem.name}: warm re-solve did not converge ({status}) '
-                               f'after {iterations} iterations', status, iterations, solution)
+            raise PlannerError(f'{self.problem.name}: warm re-solve did not converge '
+                               f'({solution.status}) after {solution.iterations} iterations',
+                               solution.status, solution.iterations, solution)
         return solution
 
 
