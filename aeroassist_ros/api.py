@@ -288,12 +288,9 @@ class Plan:
 
     def save(self, out_dir: str | os.PathLike[str]) -> Plan:
         """Write ``summary.json`` and ``profiles.npz`` into ``out_dir``; return it from there."""
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / 'summary.json').write_text(json.dumps(_plain(self.summary), indent=2) + '\n',
-                                          encoding='utf-8')
-        np.savez(out / 'profiles.npz', **self.profiles)  # type: ignore[arg-type]
-        return dataclasses.replace(self, source=out)
+        from .core.planner.problems.plane_change import write_plan
+        write_plan(out_dir, self.summary, self.profiles)
+        return dataclasses.replace(self, source=Path(out_dir))
 
 
 def plan(delta_i_deg: float | None = None, *, vehicle: Vehicle | str = DEFAULT_VEHICLE,
@@ -364,19 +361,6 @@ def load_plan(path: str | os.PathLike[str]) -> Plan:
 def _plan_of(result: PlaneChangeResult, config: PlaneChangeConfig) -> Plan:
     summary = {**result.summary(), 'config': config.to_mapping()}
     return Plan(summary, dict(result.profiles), result)
-
-
-def _plain(value: Any) -> Any:
-    """JSON-ready copy (numpy scalars and arrays to Python, NaN and infinities to None)."""
-    if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_plain(v) for v in (value.tolist() if isinstance(value, np.ndarray) else value)]
-    if isinstance(value, (float, np.floating)):
-        return float(value) if math.isfinite(float(value)) else None
-    if isinstance(value, np.integer):
-        return int(value)
-    return value
 
 
 # -- runs ---------------------------------------------------------------------------------------

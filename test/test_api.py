@@ -15,10 +15,12 @@ import math
 from pathlib import Path
 import subprocess
 import sys
+import tempfile
 
 from aeroassist_ros import api, cli
 from aeroassist_ros.core.mission.histories import read_histories
 from aeroassist_ros.core.mission.runner import run_scenario
+from aeroassist_ros.core.planner.problems.plane_change import write_plan
 import numpy as np
 import pytest
 
@@ -43,8 +45,10 @@ def _without_timings(value):
 
 
 def _json(value):
-    """Return the value as summary.json holds it (NaN written as null, tuples as lists)."""
-    return json.loads(json.dumps(api._plain(value)))
+    """Return the value as summary.json holds it (written by the plan writer, read back)."""
+    with tempfile.TemporaryDirectory() as folder:
+        write_plan(folder, value, {})
+        return json.loads((Path(folder) / 'summary.json').read_text())
 
 
 def _cli_error(capsys, *argv):

@@ -66,7 +66,8 @@ from .planner import GUESS_VARIANTS, PlaneChangePlanner, PlaneChangeUnreachable,
 from .problem import (aero_forces, CONSTANT_NAMES, CONTROL_NAMES, CORRECTION_NAMES,
                       FLIGHT_CONTROL_NAMES, FLIGHT_STATES, PARAMETER_NAMES, plane_change_problem,
                       PlaneChangeProblem, STATE_NAMES)
-from .result import (Impulse, PlaneChangeResult, PROFILE_UNITS, ReintegrationCheck, ThrustArc)
+from .result import (Impulse, PlaneChangeResult, PROFILE_UNITS, ReintegrationCheck, ThrustArc,
+                     write_plan)
 
 __all__ = ['CONSTANT_NAMES', 'CONTROL_NAMES', 'CORRECTION_NAMES', 'FLIGHT_CONTROL_NAMES',
            'FLIGHT_STATES', 'GUESS_VARIANTS', 'GuessSettings', 'Impulse', 'PARAMETER_NAMES',
@@ -74,4 +75,4 @@ __all__ = ['CONSTANT_NAMES', 'CONTROL_NAMES', 'CORRECTION_NAMES', 'FLIGHT_CONTRO
            'PlaneChangeResult', 'PlaneChangeUnreachable', 'ReintegrationCheck', 'STATE_NAMES',
            'ThrustArc', 'WarmStartSolver', 'aero_forces', 'heat_limited_altitude',
            'load_plane_change_config', 'max_lift_to_drag', 'plane_change_guess',
-           'plane_change_problem']
+           'plane_change_problem', 'write_plan']

@@ -31,6 +31,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -50,7 +51,7 @@ from ....earth.orbits import orbital_elements
 _FLIGHT = len(POINT_MASS_STATES)
 
 __all__ = ['Impulse', 'PlaneChangeResult', 'PROFILE_UNITS', 'ReintegrationCheck', 'ThrustArc',
-           'assemble_result', 'reintegrate']
+           'assemble_result', 'reintegrate', 'write_plan']
 
 #: Names and units of the arrays of ``profiles.npz``.
 PROFILE_UNITS: dict[str, str] = {
@@ -249,14 +250,23 @@ class PlaneChangeResult:
     def write(self, out_dir: str | Path, extra: dict[str, Any] | None = None
               ) -> tuple[Path, Path]:
         """Write ``summary.json`` (plus ``extra`` keys) and ``profiles.npz`` into ``out_dir``."""
-        out = Path(out_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        summary_path = out / 'summary.json'
-        summary = {**self.summary(), **(extra or {})}
-        summary_path.write_text(json.dumps(_plain(summary), indent=2) + '\n', encoding='utf-8')
-        profiles_path = out / 'profiles.npz'
-        np.savez(profiles_path, **self.profiles)  # type: ignore[arg-type]
-        return summary_path, profiles_path
+        return write_plan(out_dir, {**self.summary(), **(extra or {})}, self.profiles)
+
+
+def write_plan(out_dir: str | os.PathLike[str], summary: dict[str, Any],
+               profiles: dict[str, np.ndarray]) -> tuple[Path, Path]:
+    """
+    Write a plan folder: ``summary.json`` (JSON, NaN as null) and ``profiles.npz``.
+
+    The folder of ``aeroassist plan`` (:func:`~aeroassist_ros.api.load_plan` reads it back).
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    summary_path = out / 'summary.json'
+    summary_path.write_text(json.dumps(_plain(summary), indent=2) + '\n', encoding='utf-8')
+    profiles_path = out / 'profiles.npz'
+    np.savez(profiles_path, **profiles)  # type: ignore[arg-type]
+    return summary_path, profiles_path
 
 
 def _plain(value: Any) -> Any:
