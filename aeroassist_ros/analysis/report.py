@@ -39,19 +39,9 @@ from .comparison import format_comparison, markdown_table, paper_rows
 from .figures import DEFAULT_STYLE, figures_for_runs, save_figure
 from .run_data import RunData
 from .series import AnalysisError
-from ..core.config.params import load_yaml
+from ..core.config.params import flat_items, load_yaml
 
 __all__ = ['build_report', 'report_for_run_dir', 'write_report']
-
-
-def _flatten(mapping: Mapping[str, Any], prefix: str = '') -> list[tuple[str, Any]]:
-    out: list[tuple[str, Any]] = []
-    for key, value in mapping.items():
-        if isinstance(value, Mapping):
-            out.extend(_flatten(value, f'{prefix}{key}.'))
-        else:
-            out.append((f'{prefix}{key}', value))
-    return out
 
 
 def _parameters(run: RunData) -> str:
@@ -61,7 +51,7 @@ def _parameters(run: RunData) -> str:
                 f'{run.scenario or "unknown"!r}).')
     parts = []
     data = load_yaml(scenario.path)
-    given = [(k, v) for k, v in _flatten(data) if not k.startswith(('paper.', 'description'))]
+    given = [(k, v) for k, v in flat_items(data) if not k.startswith(('paper.', 'description'))]
     try:
         shown_path = scenario.path.relative_to(Path.cwd())
     except ValueError:

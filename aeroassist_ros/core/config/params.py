@@ -32,8 +32,8 @@ from typing import Any, ClassVar, TypeVar
 
 import yaml
 
-__all__ = ['Config', 'ConfigError', 'Param', 'dotted_keys', 'format_assignments', 'load_yaml',
-           'param', 'parse_assignments', 'parse_yaml', 'same_as']
+__all__ = ['Config', 'ConfigError', 'Param', 'dotted_keys', 'flat_items', 'format_assignments',
+           'load_yaml', 'param', 'parse_assignments', 'parse_yaml', 'same_as']
 
 C = TypeVar('C', bound='Config')
 
@@ -281,7 +281,7 @@ class Config:
 
     def flat(self) -> dict[str, Any]:
         """Flat mapping of dotted keys to values."""
-        return dict(_flatten(self.to_mapping()))
+        return dict(flat_items(self.to_mapping()))
 
     def with_overrides(self: C, overrides: Mapping[str, Any] | list[str],
                        source: str = 'override') -> C:
@@ -318,10 +318,11 @@ def _kind_of(hint: Any) -> type:
     raise TypeError(f'unsupported configuration type {hint!r}')
 
 
-def _flatten(mapping: Mapping[str, Any], prefix: str = '') -> Iterator[tuple[str, Any]]:
+def flat_items(mapping: Mapping[str, Any], prefix: str = '') -> Iterator[tuple[str, Any]]:
+    """Yield (dotted key, value) of a nested mapping, sections first-to-last as they stand."""
     for key, value in mapping.items():
         if isinstance(value, Mapping):
-            yield from _flatten(value, f'{prefix}{key}.')
+            yield from flat_items(value, f'{prefix}{key}.')
         else:
             yield prefix + key, value
 
