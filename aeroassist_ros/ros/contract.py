@@ -185,10 +185,16 @@ def view_qos() -> QoSProfile:
 
 
 def diagnostics_qos() -> QoSProfile:
-    """Return the QoS of ``/diagnostics``: reliable, volatile, keep-last 10 (never waits)."""
+    """
+    Return the QoS of ``/diagnostics``: reliable, transient-local, keep-last 10 (never waits).
+
+    Transient-local so that a monitor which matches a node late (discovery is slower than a
+    short run) still receives the node's last statuses; volatile subscribers (the diagnostic
+    aggregator, rqt_robot_monitor, ``ros2 topic echo``) match it too.
+    """
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                       reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.VOLATILE)
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def recorded_topics(namespace: str = '') -> list[str]:
