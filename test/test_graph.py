@@ -36,6 +36,11 @@ import pytest
 pytestmark = pytest.mark.ros
 ROOT = Path(__file__).resolve().parents[1]
 SHORT = 'inverse.duration_s=20'
+#: A truth model with every kind of error (core/mission/truth.py).
+TRUTH = ['truth.density_scale=1.1', 'truth.density_perturbation.sigma=0.05',
+         'truth.lift_scale=0.97', 'truth.drag_scale=1.02', 'truth.specific_impulse_scale=0.98',
+         'truth.mass_error_kg=20', 'truth.initial_state_errors.speed_m_s=0.5',
+         'truth.initial_state_errors.heading_deg=0.01']
 DT_NS = 100_000_000
 STEPS = 200
 #: Topics published once per step (and once more for the final state, for the dynamics').
@@ -56,10 +61,13 @@ def runs(tmp_path_factory):
     Graph and core-only runs of case1 and case1_onoff (20 s), shared by the tests.
 
     case1_onoff flies a 5 % denser atmosphere (the scenario key ``atmosphere``), so that its
-    graph run equals its core-only run only if every node builds the scenario's atmosphere.
+    graph run equals its core-only run only if every node builds the scenario's atmosphere;
+    case1 flies a world that is not its model (the key ``truth``: every kind of error), so that
+    its graph run equals its core-only run only if the dynamics node, and it alone, flies the
+    truth.
     """
     out = {}
-    overrides = {'case1': [SHORT], 'case1_onoff': [SHORT, 'atmosphere.density_scale=1.05']}
+    overrides = {'case1': [SHORT, *TRUTH], 'case1_onoff': [SHORT, 'atmosphere.density_scale=1.05']}
     for name in ('case1', 'case1_onoff'):
         base = tmp_path_factory.mktemp(name)
         sets = [arg for item in overrides[name] for arg in ('--set', item)]

@@ -165,7 +165,9 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
                 deflection_limits_rad: tuple[tuple[float, float], ...],
                 deflection_rate_limits_rad_s: tuple[float, ...],
                 progress: Callable[[float, float], None] | None = None,
-                profiles: dict[str, tuple[np.ndarray, np.ndarray]] | None = None
+                profiles: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
+                truth_model: RigidBodyModel | None = None,
+                truth_initial_state: Callable[[np.ndarray], np.ndarray] | None = None
                 ) -> InverseRun:
     """
     Run the inverse simulation of ``config`` through the core (no ROS).
@@ -182,6 +184,14 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
         Called as progress(t, duration) about every 2 % of the run.
     profiles
         Samples of the outputs whose law is ``profile`` (see InverseSimulation).
+    truth_model
+        The equations the 6-DOF integration flies when the world is not ``model`` (the
+        scenario's truth, :mod:`aeroassist_ros.core.mission.truth`); None: ``model``. The
+        engine keeps ``model`` and sees the truth only through the state; the achieved
+        outputs are the truth's.
+    truth_initial_state
+        Maps the trimmed initial state to the one the truth starts from (initial-state and
+        mass errors); None: the trimmed state.
 
     Returns
     -------
@@ -195,7 +205,10 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
     dt = config.step_s
     n_steps = int(round(config.duration_s / dt))
     pulsed = config.controls.thrust_mode == 'pulses'
-    integrator = StepIntegrator.for_problem(config, model)
+    world = model if truth_model is None else truth_model
+    integrator = StepIntegrator.for_problem(config, world)
+    if truth_initial_state is not None:
+        x = truth_initial_state(x)
 
     states = np.zeros((n_steps + 1, 14))
     controls = np.zeros((n_steps, 4))
@@ -231,7 +244,7 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
             progress(t, config.duration_s)
     states[n_steps] = x
     t_all = np.arange(n_steps) * dt
-    outputs = model.outputs_along(states[:n_steps])
+    outputs = world.outputs_along(states[:n_steps])
     desired = desired_outputs(engine, t_all, outputs)
     achieved = {name: outputs[_ACHIEVED[name]] for name in desired}
     return InverseRun(config=config, t=t_all, states=states, controls=controls,

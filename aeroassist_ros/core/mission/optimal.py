@@ -36,6 +36,7 @@ from .histories import from_inverse_run
 from .model import build_model, surface_limits
 from .scenarios import ScenarioHeader
 from .summary import final_orbit, summarize
+from .truth import world_of
 from ..config.params import Config, ConfigError, param, same_as
 from ..earth.frames import DEFAULT_EARTH, Earth
 from ..inverse.config import AttitudeGains, ControlSelection, CostConfig, InverseConfig
@@ -265,8 +266,10 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
     inverse_config, profiles, start = pass_problem(config.inverse, plan.profiles)
     model = build_model(scenario.vehicle, scenario.atmosphere)
     limits, rates = surface_limits(scenario.vehicle)
-    run = run_inverse(inverse_config, model, limits, rates, progress, profiles)
-    histories = from_inverse_run(run, model, scenario.vehicle)
+    truth_model, truth_state = world_of(scenario, model)
+    run = run_inverse(inverse_config, model, limits, rates, progress, profiles,
+                      truth_model=truth_model, truth_initial_state=truth_state)
+    histories = from_inverse_run(run, truth_model, scenario.vehicle)
     histories['t'] = histories['t'] + start
     histories['final_time'] = histories['final_time'] + start
     for key, values in plan.profiles.items():

@@ -23,6 +23,7 @@ from .model import build_model, surface_limits
 from .optimal import run_optimal_scenario
 from .scenarios import load_scenario, Scenario
 from .summary import summarize
+from .truth import world_of
 from ..inverse.run import run_inverse
 
 __all__ = ['run_scenario', 'run_inverse_scenario', 'write_summary']
@@ -36,8 +37,10 @@ def run_inverse_scenario(scenario: Scenario,
     model = build_model(scenario.vehicle, scenario.atmosphere)
     limits, rates = surface_limits(scenario.vehicle)
     config = scenario.config.inverse
-    run = run_inverse(config, model, limits, rates, progress)
-    histories = from_inverse_run(run, model, scenario.vehicle)
+    truth_model, truth_state = world_of(scenario, model)
+    run = run_inverse(config, model, limits, rates, progress, truth_model=truth_model,
+                      truth_initial_state=truth_state)
+    histories = from_inverse_run(run, truth_model, scenario.vehicle)
     paper = scenario.config.paper
     extra = {
         'mode': 'core-only',

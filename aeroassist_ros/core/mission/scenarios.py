@@ -24,6 +24,7 @@ from ..inverse.config import InverseConfig
 from ..models.atmosphere import AtmosphereConfig, build_atmosphere
 from ..models.interfaces import AtmosphereModel
 from ..models.vehicle import load_vehicle, Vehicle
+from .truth import TruthModel
 
 __all__ = ['InverseScenario', 'PaperValues', 'Scenario', 'ScenarioHeader', 'list_scenarios',
            'load_scenario', 'scenario_class', 'scenario_path', 'SCENARIO_KINDS']
@@ -52,12 +53,19 @@ class PaperValues(Config):
 
 @dataclasses.dataclass(frozen=True)
 class ScenarioHeader(Config):
-    """What every scenario file has: description, vehicle, atmosphere and the paper's values."""
+    """
+    What every scenario file has: description, vehicle, atmosphere, truth and the paper's values.
+
+    ``vehicle`` and ``atmosphere`` are the model of the world the planner and the inverse
+    simulation use (and the 6-DOF flies, unless ``truth`` says how the world differs:
+    :mod:`aeroassist_ros.core.mission.truth`).
+    """
 
     description: str = param('', unit='', description='One line shown by `aeroassist scenarios`')
     vehicle: str = param('reference_spacecraft', unit='',
                          description='Vehicle: name in config/vehicles or a YAML path')
     atmosphere: AtmosphereConfig = dataclasses.field(default_factory=AtmosphereConfig)
+    truth: TruthModel = dataclasses.field(default_factory=TruthModel)
     paper: PaperValues = dataclasses.field(default_factory=PaperValues)
 
 

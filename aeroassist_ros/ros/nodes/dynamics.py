@@ -5,11 +5,14 @@ The ``dynamics`` node: integrates the 6-DOF equations under the received control
 
 It loads the scenario (parameters ``scenario`` and ``overrides``; for an optimal scenario the
 problem comes from the plan on ``guidance/profile``, see
-:func:`~aeroassist_ros.ros.problem.graph_problem`), builds the rigid-body model
-and the step integrator exactly as :func:`aeroassist_ros.core.inverse.run.run_inverse` does
+:func:`~aeroassist_ros.ros.problem.graph_problem`), builds the rigid-body model of the
+scenario's world (its ``truth``: :func:`aeroassist_ros.core.mission.truth.world_of`, the
+planning model unless the truth differs; the other nodes never see it) and the step
+integrator exactly as :func:`aeroassist_ros.core.inverse.run.run_inverse` does
 (:class:`~aeroassist_ros.core.inverse.run.StepIntegrator`: Runge-Kutta 4 with the scenario's
 substeps, on-off pulses integrated pulse by pulse), takes the trimmed initial state from
-``initial_state`` (published by the inverse simulation) and runs the lockstep of DESIGN.md
+``initial_state`` (published by the inverse simulation; the truth's initial errors applied)
+and runs the lockstep of DESIGN.md
 section 2 as its :class:`~aeroassist_ros.ros.lockstep.LockstepServer`. For each step k = 0 .. n:
 
 1. publish ``state/vector`` (x_k, the pulses' impulse excess, k), stamp t_k, then ``/clock`` = t_k;
@@ -54,6 +57,7 @@ from ...core.config.params import param
 from ...core.dynamics.outputs import FlightOutputs
 from ...core.inverse.run import StepIntegrator
 from ...core.mission.model import build_model
+from ...core.mission.truth import world_of
 
 __all__ = ['DynamicsNodeConfig', 'DynamicsRun', 'StateViews', 'main']
 
@@ -154,7 +158,9 @@ class DynamicsRun:
         self.scenario = scenario
         self.problem = problem
         config = problem.config
-        model = build_model(scenario.vehicle, scenario.atmosphere)
+        # The world flown: the scenario's truth (the planning model unless ``truth`` differs).
+        model, self.truth_initial_state = world_of(
+            scenario, build_model(scenario.vehicle, scenario.atmosphere))
         #: Step [s] and number of steps of the run.
         self.dt = config.step_s
         self.n_steps = int(round(config.duration_s / self.dt))
@@ -179,8 +185,9 @@ class DynamicsRun:
                                   'the trimmed initial state from inverse_simulation')
         if initial is None:
             return None
-        return convert.vector_from_joint_state(initial, STATE_VECTOR_NAMES,
-                                               'initial_state')[:14].copy()
+        x0 = convert.vector_from_joint_state(initial, STATE_VECTOR_NAMES,
+                                             'initial_state')[:14].copy()
+        return x0 if self.truth_initial_state is None else self.truth_initial_state(x0)
 
     def run(self, x: np.ndarray) -> None:
         """Run the lockstep from state ``x`` until the end, a stop or a missing reply."""
