@@ -94,9 +94,21 @@ def print_summary(summary: dict[str, Any], out: Path) -> None:
     print(f'scenario {summary["scenario"]} ({summary.get("mode", "")}): '
           f'm_p/m_i = {summary["propellant_fraction"]:.4f}')
     print(f'  max tracking error (SI): {errors}')
-    print(f'  max heat rate {summary["max_heat_rate_W_cm2"]:.1f} W/cm^2, max wall temperature '
+    planned = 'planned ' if isinstance(summary.get('inverse'), dict) else ''
+    print(f'  {planned}max heat rate {summary["max_heat_rate_W_cm2"]:.1f} W/cm^2, max wall '
+          'temperature '
           f'{summary["max_wall_temperature_K"]:.0f} K, final Delta i '
           f'{summary["delta_i_final_deg"]:.4f} deg')
+    flown = summary.get('inverse')
+    if isinstance(flown, dict) and 'max_heat_rate_W_cm2' in flown:
+        print(f'  6-DOF pass: max heat rate {flown["max_heat_rate_W_cm2"]:.1f} W/cm^2, max wall '
+              f'temperature {flown["max_wall_temperature_K"]:.0f} K')
+    for key, label in (('open_loop', 'planned impulse'), ('re_planned', 're-planned')):
+        orbit = summary.get('exit_guidance', {}).get(key)
+        if orbit:
+            print(f'  6-DOF exit, {label}: radius error {orbit["radius_error_m"] / 1e3:+.2f} km,'
+                  f' Delta i error {orbit["inclination_error_deg"]:+.4f} deg, m_p/m_i = '
+                  f'{orbit["propellant_fraction"]:.4f}')
     rate = summary.get('engine_steps_per_s')
     extra = f', inverse engine {rate:.0f} steps/s' if rate else ''
     factor = summary['sim_time_s'] / summary['wall_time_s'] if summary['wall_time_s'] else 0

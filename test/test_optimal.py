@@ -107,3 +107,22 @@ def test_window_refuses_thrust_in_thin_air():
     assert window_of({**profiles, 'thrust_N': thrust}, 100.0) == (21.0, 79.0)
     with pytest.raises(ConfigError, match='never reaches 500 Pa'):
         window_of(profiles, 500.0)
+
+
+def test_the_6dof_exit_lands_in_the_target_orbit_once_the_circularization_is_replanned(
+        optimal_run):
+    """Nominal world: the re-planned circularization lands; it costs < 1 % more than the plan."""
+    scenario, _, summary = optimal_run
+    orbits = summary['exit_guidance']
+    replanned, open_loop = orbits['re_planned'], orbits['open_loop']
+    assert replanned['lands_in_target'], replanned
+    assert abs(replanned['radius_error_m']) < 1000.0
+    assert replanned['eccentricity'] < 1e-3
+    assert abs(replanned['inclination_error_deg']) < 0.01
+    assert replanned['propellant_fraction'] == pytest.approx(summary['propellant_fraction'],
+                                                             rel=0.01)
+    # Open loop the planned impulse lands wherever the 6-DOF's apoapsis is (above the target:
+    # mm/s at the exit are kilometres there); guidance after the exit does better.
+    assert abs(open_loop['radius_error_m']) > abs(replanned['radius_error_m'])
+    assert open_loop['impulses_m_s'][0] == pytest.approx(
+        summary['impulses'][1]['magnitude_m_s'], rel=1e-9)

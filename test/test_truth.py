@@ -6,10 +6,6 @@ from __future__ import annotations
 
 import math
 
-import casadi as ca
-import numpy as np
-import pytest
-
 from aeroassist_ros.core.config.params import ConfigError
 from aeroassist_ros.core.dynamics.common import lift_drag_coefficients
 from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
@@ -21,6 +17,9 @@ from aeroassist_ros.core.models.aero.scaled import ScaledAerodynamics
 from aeroassist_ros.core.models.atmosphere import build_atmosphere
 from aeroassist_ros.core.models.atmosphere.perturbed import PerturbedAtmosphere
 from aeroassist_ros.core.models.interfaces import ControlDeflections
+import casadi as ca
+import numpy as np
+import pytest
 
 
 @pytest.fixture(scope='module')

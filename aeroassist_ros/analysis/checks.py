@@ -136,6 +136,20 @@ def check_run(run: RunData, config: ReportConfig = ReportConfig()) -> list[Check
         checks.append(Check('plan re-integrated lands in the target orbit',
                             str(check['lands_in_target']), 'True',
                             PASS if check['lands_in_target'] else FAIL))
+    orbits = summary.get('exit_guidance')
+    if isinstance(orbits, dict):
+        for key, name, binding in (
+                ('re_planned', '6-DOF exit, circularization re-planned: lands in the target '
+                 'orbit', True),
+                ('open_loop', '6-DOF exit, planned impulse: lands in the target orbit', False)):
+            orbit = orbits.get(key)
+            if isinstance(orbit, dict) and 'lands_in_target' in orbit:
+                lands = bool(orbit['lands_in_target'])
+                checks.append(Check(
+                    name, f'radius {orbit["radius_error_m"] / 1e3:+.3f} km, '
+                    f'Δi {orbit["inclination_error_deg"]:+.4f}°', '1 km, e 1e-3, 0.01°',
+                    (PASS if lands else FAIL) if binding else (PASS if lands else INFO),
+                    '' if binding or lands else 'open loop: no guidance after the exit'))
     for note in run.read_warnings:
         checks.append(Check('reading', note, '', WARN))
     return checks

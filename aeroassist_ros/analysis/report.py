@@ -113,6 +113,15 @@ def _run_section(run: RunData, config: ReportConfig) -> tuple[str, list[Check]]:
         pass
     if heat_rows:
         lines += [markdown_table(('heating', 'this run', 'limit (paper)'), heat_rows), '']
+    exit_rows = _exit_guidance_rows(summary.get('exit_guidance'))
+    if exit_rows:
+        lines += ['### Orbit after the pass', '',
+                  'From the 6-DOF state at the end of the inverse-simulated window: the planned '
+                  'circularization impulse applied at the apoapsis reached (open loop), and the '
+                  'circularization re-planned from that state (two impulses).', '']
+        lines += [markdown_table(('circularization', 'apoapsis reached', 'impulses',
+                                  'radius error', 'eccentricity', 'Δi error', 'm_p/m_i',
+                                  'lands in the target orbit'), exit_rows), '']
     tolerances = config.tolerances_si()
     tracking = []
     for name, error in run.tracking_errors().items():
@@ -132,6 +141,24 @@ def _run_section(run: RunData, config: ReportConfig) -> tuple[str, list[Check]]:
     lines += [markdown_table(('check', 'value', 'bound', 'status', 'remark'),
                              [(c.name, c.value, c.bound, c.status, c.remark) for c in checks]), '']
     return '\n'.join(lines), checks
+
+
+def _exit_guidance_rows(exit_guidance: Any) -> list[tuple[str, ...]]:
+    """Rows of the 'orbit after the pass' table of an optimal run's ``exit_guidance``."""
+    if not isinstance(exit_guidance, Mapping):
+        return []
+    rows = []
+    for key, label in (('open_loop', 'planned impulse (open loop)'),
+                       ('re_planned', 're-planned from the exit state')):
+        orbit = exit_guidance.get(key)
+        if not isinstance(orbit, Mapping):
+            continue
+        rows.append((label, f'{orbit["apoapsis_altitude_m"] / 1e3:.2f} km',
+                     ' + '.join(f'{dv:.2f}' for dv in orbit['impulses_m_s']) + ' m/s',
+                     f'{orbit["radius_error_m"] / 1e3:+.3f} km', f'{orbit["eccentricity"]:.2e}',
+                     f'{orbit["inclination_error_deg"]:+.4f}°',
+                     f'{orbit["propellant_fraction"]:.4f}', str(orbit['lands_in_target'])))
+    return rows
 
 
 def build_report(runs: Sequence[RunData], figures: Mapping[str, Sequence[Path]] | None = None,

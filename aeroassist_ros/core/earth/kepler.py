@@ -30,8 +30,8 @@ from typing import Any, NamedTuple
 from .frames import DEFAULT_EARTH, Earth
 from ..numerics.ops import ops_for
 
-__all__ = ['CoastArc', 'apoapsis_state', 'coast_to_radius', 'inertial_state', 'relative_state',
-           'state_to_inertial']
+__all__ = ['CoastArc', 'apoapsis_state', 'coast_to_radius', 'inertial_state', 'local_axes',
+           'relative_state', 'state_to_inertial']
 
 
 class CoastArc(NamedTuple):
@@ -146,8 +146,14 @@ def apoapsis_state(position_m: Any, velocity_m_s: Any,
     return position, velocity, radius
 
 
-def _local_axes(xp: Any, position_m: Any) -> tuple[Any, Any, Any]:
-    """Return unit vectors up, east, north at a position (spin axis z; not at the poles)."""
+def local_axes(position_m: Any) -> tuple[Any, Any, Any]:
+    """
+    Return unit vectors up, east, north at a position (spin axis z; not at the poles).
+
+    East is horizontal in the equatorial plane, north = up x east; the components are those
+    of ``position_m`` (inertial or Earth-fixed), numeric or symbolic.
+    """
+    xp = ops_for(position_m)
     up = _unit(xp, position_m)
     east = _unit(xp, xp.vec(-xp.component(position_m, 1), xp.component(position_m, 0), 0.0))
     north = xp.cross(up, east)
@@ -165,7 +171,7 @@ def relative_state(position_m: Any, velocity_m_s: Any, earth: Earth = DEFAULT_EA
     xp = ops_for(position_m, velocity_m_s)
     w = earth.rotation_rate_rad_s
     v_rel = velocity_m_s - xp.cross(xp.vec(0.0, 0.0, w), position_m)
-    up, east, north = _local_axes(xp, position_m)
+    up, east, north = local_axes(position_m)
     v_up, v_east, v_north = xp.dot(v_rel, up), xp.dot(v_rel, east), xp.dot(v_rel, north)
     horizontal = xp.sqrt(v_east * v_east + v_north * v_north)
     x, y, z = (xp.component(position_m, i) for i in range(3))

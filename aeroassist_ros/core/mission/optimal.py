@@ -24,7 +24,7 @@ every planner profile (``plan/time_s``, ``plan/altitude_m``, ``plan/angle_of_att
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 import dataclasses
 import math
 import time
@@ -45,7 +45,7 @@ from ..planner.problems.plane_change import (load_plane_change_config, PlaneChan
                                              PlaneChangePlanner)
 
 __all__ = ['OptimalInverseSettings', 'OptimalScenario', 'inverse_config_for_plan',
-           'pass_problem', 'pass_summary', 'plan_for_scenario', 'plan_profiles',
+           'exit_guidance', 'pass_problem', 'pass_summary', 'plan_for_scenario', 'plan_profiles',
            'run_optimal_scenario', 'window_of']
 
 #: Planner profile -> inverse-simulation output (SI on both sides).
@@ -236,6 +236,48 @@ def pass_summary(inner: dict[str, Any], start_s: float, duration_s: float,
     }
 
 
+def exit_guidance(scenario: Any, final_state: np.ndarray, final_time_s: float,
+                  planned_impulse_up_east_north_m_s: Sequence[float],
+                  problem: Any = None) -> dict[str, Any]:
+    """
+    Return the orbits the 6-DOF ends in after its pass: circularized open loop and re-planned.
+
+    The ``exit_guidance`` part of an optimal run's summary (shared by the core-only run and
+    the node graph): from the 6-DOF state at the end of the inverse-simulated window
+    (``final_state``, 14 rigid-body states, at ``final_time_s`` on the plan's axis), the orbit
+    after the planned circularization impulse applied at the apoapsis reached (``open_loop``)
+    and after the circularization re-planned from that state (``re_planned``, two impulses:
+    :mod:`~aeroassist_ros.core.planner.problems.plane_change.exit_guidance`), each with its
+    whole-manoeuvre propellant fraction ``propellant_fraction`` (1 - final mass / initial
+    mass). The impulses burn at the truth's exhaust velocity. ``problem`` is the planner's
+    problem (built from the scenario when None).
+    """
+    from ..planner.problems.plane_change.exit_guidance import (
+        open_loop_circularization, replan_circularization)
+    from ..planner.problems.plane_change.problem import plane_change_problem
+    from ..dynamics.rigid_body import point_mass_state_from_rigid_body
+    config: OptimalScenario = scenario.config
+    if problem is None:
+        problem = plane_change_problem(config.planner, scenario.vehicle, scenario.atmosphere)
+    truth_model, _ = world_of(scenario, build_model(scenario.vehicle, scenario.atmosphere))
+    exhaust = truth_model.propulsion.exhaust_velocity_m_s
+    x_exit = point_mass_state_from_rigid_body(np.asarray(final_state, dtype=float),
+                                              problem.earth)
+    up, east, north = (float(c) for c in planned_impulse_up_east_north_m_s)
+    impulse = (up, east, north)
+    delta_i = config.planner.delta_i_deg
+    out = {}
+    for key, orbit in (
+            ('open_loop', open_loop_circularization(problem, impulse, x_exit, final_time_s,
+                                                    delta_i, exhaust)),
+            ('re_planned', replan_circularization(problem, x_exit, final_time_s, delta_i,
+                                                  exhaust))):
+        entry = orbit.as_dict()
+        entry['propellant_fraction'] = 1.0 - orbit.final_mass_kg / problem.initial_mass_kg
+        out[key] = entry
+    return out
+
+
 def plan_for_scenario(scenario: Any) -> Any:
     """
     Plan an optimal scenario's plane change: its planner settings, vehicle and atmosphere.
@@ -289,5 +331,8 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
         'inverse': pass_summary(inner, start, inverse_config.duration_s,
                                 config.inverse.window_dynamic_pressure_Pa,
                                 histories['final_state'], model.earth),
+        'exit_guidance': exit_guidance(scenario, histories['final_state'],
+                                       float(histories['final_time']),
+                                       plan.impulses[1].up_east_north_m_s, plan.problem),
     })
     return histories, summary

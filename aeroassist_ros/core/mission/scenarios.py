@@ -18,13 +18,13 @@ import difflib
 from pathlib import Path
 from typing import Any
 
+from .truth import TruthModel
 from ..config.params import Config, ConfigError, load_yaml, param
 from ..config.resources import config_dir
 from ..inverse.config import InverseConfig
 from ..models.atmosphere import AtmosphereConfig, build_atmosphere
 from ..models.interfaces import AtmosphereModel
 from ..models.vehicle import load_vehicle, Vehicle
-from .truth import TruthModel
 
 __all__ = ['InverseScenario', 'PaperValues', 'Scenario', 'ScenarioHeader', 'list_scenarios',
            'load_scenario', 'scenario_class', 'scenario_path', 'SCENARIO_KINDS']

@@ -83,7 +83,7 @@ class InitialStateErrors(Config):
                                description='Heading error (from East toward North)')
 
     @property
-    def any(self) -> bool:
+    def nonzero(self) -> bool:
         """Tell whether any error is non-zero."""
         return any(getattr(self, f.name) != 0.0 for f in dataclasses.fields(self))
 
@@ -169,7 +169,7 @@ def truth_initial_state(truth: TruthModel, x0: np.ndarray, model: RigidBodyModel
     """
     errors = truth.initial_state_errors
     x = np.array(x0, dtype=float)
-    if errors.any:
+    if errors.nonzero:
         out = model.outputs_along(x[None, :])
         value = {name: float(out[name][0]) for name in (
             'altitude', 'latitude', 'longitude', 'speed', 'flight_path_angle', 'heading',
@@ -198,6 +198,6 @@ def world_of(scenario: Any, planning_model: RigidBodyModel
     """
     truth: TruthModel = scenario.config.truth
     model = build_truth_model(truth, scenario.vehicle, scenario.atmosphere, planning_model)
-    if truth.initial_state_errors.any or truth.mass_error_kg != 0.0:
+    if truth.initial_state_errors.nonzero or truth.mass_error_kg != 0.0:
         return model, lambda x0: truth_initial_state(truth, x0, model)
     return model, None

@@ -23,7 +23,7 @@ from typing import Any
 from .supervisor import RunResult
 from ..contract import plan_from_joints
 from ...bags.histories import read_graph_bag
-from ...core.mission.optimal import pass_problem, pass_summary
+from ...core.mission.optimal import exit_guidance, pass_problem, pass_summary
 from ...core.mission.scenarios import Scenario
 from ...core.mission.summary import summarize
 
@@ -103,6 +103,10 @@ def optimal_summary(inner: dict[str, Any], planner: Any, start: float, config: A
                                       histories['final_state'])
     if not plan:
         summary['plan'] = 'the planner status carried no plan summary'
+    else:
+        summary['exit_guidance'] = exit_guidance(
+            scenario, histories['final_state'], float(histories['final_time']),
+            plan['impulses'][1]['up_east_north_m_s'])
     return summary
 
 

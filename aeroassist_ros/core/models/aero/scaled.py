@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..interfaces import AerodynamicModel, AeroCoefficients, ControlDeflections
+from ..interfaces import AeroCoefficients, AerodynamicModel, ControlDeflections
 from ...numerics.ops import ops_for
 
 __all__ = ['ScaledAerodynamics']
@@ -47,7 +47,7 @@ class ScaledAerodynamics:
     def coefficients(self, alpha_rad: Any, beta_rad: Any, mach: Any, knudsen: Any,
                      controls: ControlDeflections = ControlDeflections(),
                      freestream_temperature_K: Any = 200.0) -> AeroCoefficients:
-        """Body-axis coefficients of the base model with C_L and C_D scaled (FRD, about the c.g.)."""
+        """Return the base model's body-axis coefficients with C_L and C_D scaled (FRD, c.g.)."""
         c = self.base.coefficients(alpha_rad, beta_rad, mach, knudsen, controls,
                                    freestream_temperature_K)
         xp = ops_for(c.C_X, c.C_Z, alpha_rad)

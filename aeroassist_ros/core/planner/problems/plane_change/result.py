@@ -43,7 +43,7 @@ from ..propulsive import propulsive_plane_change, PropulsiveComparison
 from ...solution import OcpSolution
 from ....dynamics.point_mass import POINT_MASS_STATES, PointMassModel
 from ....dynamics.propagation import propagate, PropagatorConfig
-from ....earth.kepler import relative_state, state_to_inertial
+from ....earth.kepler import local_axes, relative_state, state_to_inertial
 from ....earth.orbits import orbital_elements
 
 
@@ -331,13 +331,6 @@ def _relative_at(r: np.ndarray, v: np.ndarray, mass: float, problem: PlaneChange
     return np.array([*relative_state(r, v, problem.earth), mass], dtype=float)
 
 
-def _local_axes(r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    up = r / np.linalg.norm(r)
-    east = np.array([-r[1], r[0], 0.0])
-    east /= np.linalg.norm(east)
-    return up, east, np.cross(up, east)
-
-
 def _diagnostics(problem: PlaneChangeProblem, states: np.ndarray, controls: np.ndarray
                  ) -> np.ndarray:
     """Rows: heat rate, wall temperature, Mach, Kn, T_inf, dynamic pressure at the samples."""
@@ -426,7 +419,7 @@ def assemble_result(problem: PlaneChangeProblem, solution: OcpSolution,
 
     # After the impulse (planned local components at the propagated apoapsis): the new orbit.
     r_c, v_c = state_to_inertial(x_up[-1], problem.earth)
-    up, east, north = _local_axes(r_c)
+    up, east, north = local_axes(r_c)
     d_up, d_east, d_north = (float(circ['impulse_m_s'] @ axis) for axis in
                              circ['impulse_axes'])
     v_new = v_c + d_up * up + d_east * east + d_north * north
@@ -536,7 +529,7 @@ def reintegrate(result: PlaneChangeResult, check_step_s: float = 1.0,
         return failed(f'no apoapsis after the pass: {up.message}')
     x_a = up.final_state
     r_a, v_a = state_to_inertial(x_a, problem.earth)
-    axes = _local_axes(r_a)
+    axes = local_axes(r_a)
     planned = result.impulses[1].up_east_north_m_s
     v_new = v_a + sum(c * axis for c, axis in zip(planned, axes))
     mass = float(x_a[6]) * math.exp(-result.impulses[1].magnitude_m_s / exhaust)
