@@ -27,7 +27,7 @@ from .core.config.params import ConfigError
 #: Scenario of ``aeroassist run`` without a name (the main job of the README).
 DEFAULT_SCENARIO = 'optimal_10deg'
 #: Optional sub-commands: module under aeroassist_ros.commands with add_parser() and run().
-_PLUGINS = ('plan', 'sensitivity', 'analyze', 'compare', 'play')
+_PLUGINS = ('plan', 'sensitivity', 'analyze', 'compare', 'play', 'campaign')
 
 
 def build_parser() -> argparse.ArgumentParser:

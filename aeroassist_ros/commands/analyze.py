@@ -70,6 +70,13 @@ def run(args: argparse.Namespace) -> int:
         print(f'aeroassist analyze: {error}', file=sys.stderr)
         return 2
     command = 'aeroassist analyze ' + ' '.join(str(p) for p in args.paths) + f' --out {args.out}'
+    from ..analysis.campaign import is_campaign_dir, write_campaign_results
+    if len(args.paths) == 1 and is_campaign_dir(args.paths[0]):
+        # A campaign folder: its table, statistics, figures and report, written in place.
+        report = write_campaign_results(args.paths[0], formats, figures=not args.no_figures,
+                                        command=command)
+        print(f'campaign report: {report}')
+        return 0
     try:
         runs = [RunData.load(p, args.prefer) for path in args.paths for p in find_runs(path)]
         for data in runs:

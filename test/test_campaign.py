@@ -1,0 +1,182 @@
+# Copyright 2026 aeroassist_ros maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""Monte Carlo campaigns: reproducible draws, Dask runs, failures recorded, resume, results."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+import subprocess
+import sys
+
+from aeroassist_ros.analysis.campaign import write_campaign_results
+from aeroassist_ros.core.config.params import ConfigError
+from aeroassist_ros.core.mission.campaign import (campaign_statistics, load_campaign, read_runs,
+                                                  run_campaign, run_one, RunSpec,
+                                                  sample_overrides, wilson_interval)
+import numpy as np
+import pytest
+
+BIN = Path(sys.executable).parent
+
+CAMPAIGN = """
+description: a test campaign of case 1
+scenario: case1
+overrides:
+  inverse.duration_s: {duration}
+dispersions:
+  truth.density_scale: {{distribution: truncated_normal, mean: 1.0, sigma: 0.1, low: 0.9,
+                         high: 1.1, unit: '1'}}
+  truth.lift_scale: {{distribution: uniform, low: 0.97, high: 1.03, unit: '1'}}
+  truth.drag_scale: {{distribution: normal, mean: 1.0, sigma: 0.02, unit: '1'}}
+  truth.density_perturbation.sigma: {{distribution: uniform, low: 0.0, high: 0.03, unit: '1'}}
+seeded: [truth.density_perturbation.seed]
+success: {{heating_limits: false}}
+timeout_s: {timeout}
+"""
+
+
+def _campaign(tmp_path, duration=0.5, timeout=600.0, name='short'):
+    path = tmp_path / f'{name}.yaml'
+    path.write_text(CAMPAIGN.format(duration=duration, timeout=timeout), encoding='utf-8')
+    return load_campaign(str(path))
+
+
+def _without_times(records):
+    return [{k: v for k, v in r.items() if k not in ('wall_time_s', 'worker_pid')}
+            for r in records]
+
+
+def test_the_draws_depend_on_the_seed_and_the_index_alone(tmp_path):
+    config = _campaign(tmp_path)
+    first = [sample_overrides(config, 7, i) for i in range(50)]
+    assert first == [sample_overrides(config, 7, i) for i in range(50)]
+    assert first[3] == sample_overrides(config, 7, 3)  # whatever was drawn before
+    assert first != [sample_overrides(config, 8, i) for i in range(50)]
+    assert list(first[0]) == [*config.dispersions, 'truth.density_perturbation.seed']
+    density = np.array([d['truth.density_scale'] for d in first])
+    assert np.all((density >= 0.9) & (density <= 1.1))
+    lift = np.array([d['truth.lift_scale'] for d in first])
+    assert np.all((lift >= 0.97) & (lift <= 1.03))
+    assert len({d['truth.density_perturbation.seed'] for d in first}) == 50
+
+
+def test_the_declared_distributions_have_their_moments(tmp_path):
+    config = _campaign(tmp_path)
+    drag = np.array([sample_overrides(config, 1, i)['truth.drag_scale'] for i in range(4000)])
+    assert drag.mean() == pytest.approx(1.0, abs=4 * 0.02 / math.sqrt(drag.size))
+    assert drag.std() == pytest.approx(0.02, rel=0.05)
+
+
+def test_a_bad_campaign_file_is_refused_by_name(tmp_path):
+    path = tmp_path / 'bad.yaml'
+    path.write_text('scenario: case1\ndispersions:\n  truth.lift_scal: {mean: 1.0}\n',
+                    encoding='utf-8')
+    with pytest.raises(ConfigError, match='lift_scal'):
+        load_campaign(str(path))
+    path.write_text('scenario: case1\ndispersions:\n  truth.lift_scale: '
+                    '{distribution: uniform, low: 1.0, high: 0.9}\n', encoding='utf-8')
+    with pytest.raises(ConfigError, match='low < high'):
+        load_campaign(str(path))
+    path.write_text('scenario: case1\nrunz: 3\n', encoding='utf-8')
+    with pytest.raises(ConfigError, match='runz'):
+        load_campaign(str(path))
+
+
+def test_wilson_interval_against_the_published_example():
+    """Newcombe (1998), Stat. Med. 17, Table I: 81 of 263 gives 0.2553 .. 0.3662."""
+    low, high = wilson_interval(81, 263)
+    assert (low, high) == pytest.approx((0.2553, 0.3662), abs=5e-5)
+    assert wilson_interval(0, 10)[0] == 0.0
+    assert wilson_interval(10, 10)[1] == pytest.approx(1.0, abs=1e-15)
+
+
+def test_a_failed_or_timed_out_run_is_a_record_with_its_reason(tmp_path):
+    config = _campaign(tmp_path, timeout=1e-6)
+    spec = RunSpec(config.to_mapping(), 0, 1, sample_overrides(config, 1, 0))
+    record = run_one(spec)
+    assert record['status'] == 'failed' and record['reason'].startswith('timeout')
+    broken = dict(config.to_mapping(), overrides={'inverse.duration_s': -1.0})
+    record = run_one(RunSpec(broken, 1, 1, {}))
+    assert record['status'] == 'failed'
+    assert 'duration_s' in record['reason'] and record['index'] == 1
+
+
+def test_a_small_campaign_on_a_local_cluster_of_two_processes(tmp_path):
+    config = _campaign(tmp_path)
+    seen = []
+    records = run_campaign(config, 6, 11, tmp_path / 'a', workers=2,
+                           on_record=lambda r, done, total: seen.append((done, total)))
+    assert [r['index'] for r in records] == list(range(6))
+    assert all(r['status'] == 'ok' for r in records), [r['reason'] for r in records]
+    assert sorted(seen) == [(k, 6) for k in range(1, 7)]
+    assert len({r['worker_pid'] for r in records}) == 2
+    for r in records:  # each run flew the world it drew
+        assert r['sampled'] == sample_overrides(config, 11, r['index'])
+        assert r['fan']['t_s'][0] == 0.0
+    # The same seed gives the same table, with another number of workers.
+    again = run_campaign(config, 6, 11, tmp_path / 'b', workers=1, processes=False)
+    assert _without_times(again) == _without_times(records)
+    report = write_campaign_results(tmp_path / 'a')
+    rows = (tmp_path / 'a' / 'runs.csv').read_text(encoding='utf-8').splitlines()
+    assert len(rows) == 7 and rows[0].startswith('index,status,')
+    stats = json.loads((tmp_path / 'a' / 'campaign.json').read_text())['statistics']
+    assert stats['runs'] == stats['successes'] == 6
+    assert stats['success_probability_95'] == pytest.approx(list(wilson_interval(6, 6)))
+    assert (tmp_path / 'a' / 'figures' / 'campaign_fan.png').is_file()
+    assert 'success probability' in report.read_text()
+
+
+def _fails_at_one(spec):
+    if spec.index == 1:
+        raise RuntimeError('injected failure')
+    return run_one(spec)
+
+
+def test_a_failing_run_is_recorded_and_the_others_finish(tmp_path):
+    config = _campaign(tmp_path)
+    records = run_campaign(config, 3, 5, tmp_path / 'c', workers=2, processes=False,
+                           run_function=_fails_at_one)
+    assert [r['status'] for r in records] == ['ok', 'failed', 'ok']
+    assert 'injected failure' in records[1]['reason']
+    stats = campaign_statistics(records)
+    assert stats['failed'] == 1 and stats['failures'] == {'1': records[1]['reason']}
+    assert stats['success_probability'] == pytest.approx(2 / 3)
+
+
+def test_an_interrupted_campaign_resumes_with_the_missing_runs_only(tmp_path):
+    config = _campaign(tmp_path)
+    out = tmp_path / 'd'
+    first = run_campaign(config, 4, 2, out, workers=2, processes=False)
+    (out / 'runs' / 'run_00002.json').unlink()  # the run that had not finished
+    kept = {p.name: p.stat().st_mtime_ns for p in (out / 'runs').glob('*.json')}
+    ran = []
+    resumed = run_campaign(config, 4, 2, out, workers=1, processes=False,
+                           on_record=lambda record, done, total: ran.append((record['index'],
+                                                                             done, total)))
+    assert ran == [(2, 4, 4)]
+    assert {p.name: p.stat().st_mtime_ns for p in (out / 'runs').glob('*.json')
+            if p.name in kept} == kept
+    assert _without_times(resumed) == _without_times(first)
+    with pytest.raises(ConfigError, match='other settings'):
+        run_campaign(config, 4, 3, out, workers=1, processes=False)
+    assert len(read_runs(out)) == 4
+
+
+def test_the_command_runs_a_campaign_and_analyze_reads_it(tmp_path):
+    _campaign(tmp_path, name='cli')
+    out = tmp_path / 'e'
+    done = subprocess.run([str(BIN / 'aeroassist'), 'campaign', str(tmp_path / 'cli.yaml'),
+                           '--runs', '2', '--workers', '1', '--out', str(out)],
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert 'success probability 1.000' in done.stdout
+    (out / 'report.md').unlink()
+    analyzed = subprocess.run([str(BIN / 'aeroassist'), 'analyze', str(out), '--no-figures'],
+                              capture_output=True, text=True, timeout=600)
+    assert analyzed.returncode == 0, analyzed.stdout + analyzed.stderr
+    assert (out / 'report.md').is_file()
+    bad = subprocess.run([str(BIN / 'aeroassist'), 'campaign', 'no_such_campaign', '--runs', '1',
+                          '--out', str(out)], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and 'no_such_campaign' in bad.stderr
