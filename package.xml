@@ -27,7 +27,9 @@
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
   <!-- Python libraries, by their rosdep keys (rosdistro rosdep/base.yaml, python.yaml).
-       ussa1976 has no key: `pip install ussa1976==0.3.4` (see README). -->
+       ussa1976 has no key: `pip install ussa1976==0.3.4` (see README); nor are dask and
+       distributed declared here (only `aeroassist campaign` needs them):
+       `pip install dask==2026.11.0 distributed==2026.11.0`. -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
