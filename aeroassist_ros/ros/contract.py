@@ -39,7 +39,7 @@ __all__ = ['NODES', 'Topic', 'TOPICS', 'STATE_VECTOR_NAMES', 'control_names',
            'FLIGHT_EXTRA_NAMES', 'SATURATION_LIMITS', 'PLAN_JOINTS', 'PLAN_REQUIRED',
            'PLAN_SCALE', 'plan_to_joints', 'plan_from_joints', 'stream_qos',
            'latched_qos', 'recorded_topics', 'DIAGNOSTICS', 'diagnostics_qos', 'VIEWS',
-           'RECORDING_COPY', 'recording_copy', 'view_qos']
+           'RECORDING_COPY', 'recording_copy', 'view_qos', 'Action', 'ACTIONS']
 
 #: The graph's nodes (ROS node names), in start order; the executable of each is its name.
 NODES = ('recorder', 'trajectory_planner', 'inverse_simulation', 'dynamics')
@@ -89,6 +89,25 @@ TOPICS: dict[str, Topic] = {t.name: t for t in (
 #: rqt_robot_monitor and the diagnostic aggregator. Not recorded: ``status`` holds the same.
 DIAGNOSTICS = Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'diagnostics',
                     'every node', 'the status of status, for diagnostic tools (REP-107)')
+
+
+class Action(NamedTuple):
+    """One action of the graph's nodes."""
+
+    name: str
+    type_name: str
+    server: str
+    description: str
+
+
+#: Every action (relative names), by name: served by ``trajectory_planner`` with ``mode:
+#: serve`` (:mod:`aeroassist_ros.ros.plan_action`), not during a graph run.
+ACTIONS: dict[str, Action] = {a.name: a for a in (
+    Action('plan_plane_change', 'aeroassist_msgs/action/PlanPlaneChange', 'trajectory_planner',
+           'plan the minimum-propellant plane change to delta_i_final (rad); feedback once per '
+           'IPOPT iteration, cancel stops IPOPT at its next iteration; result: PlanSummary and '
+           'the profile (the joints of guidance/profile)'),
+)}
 
 #: Names of ``state/vector`` (and ``initial_state``): the rigid-body states, the pulse train's
 #: impulse beyond the mean thrust [N s] and the step index k.

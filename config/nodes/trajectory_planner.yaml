@@ -10,3 +10,5 @@
     startup_timeout_s: 60.0
     profile_sample_period_s: 1.0   # sampling of the prescribed laws (cases 1-3)
     status_period_s: 1.0
+    mode: run                      # run: the graph's; serve: the action plan_plane_change only
+    planners_kept: 2               # serve: built planners kept for reuse

@@ -17,6 +17,9 @@ behind it hold one kind each:
 - :mod:`.vectors` -- named vectors (controls, flight state) <-> ``sensor_msgs/JointState``;
 - :mod:`.flight` -- the core's flight vector -> ``aeroassist_msgs/FlightOutputs``;
 - :mod:`.profiles` -- sampled profiles <-> ``trajectory_msgs/JointTrajectory``;
+- :mod:`.plans` -- the planning action ``aeroassist_msgs/action/PlanPlaneChange``: goal ->
+  planner request, IPOPT iteration -> feedback, plan summary -> ``PlanSummary``, plan profiles
+  -> the ``guidance/profile`` trajectory;
 - :mod:`.state` -- vehicle state -> ``nav_msgs/Odometry`` (and back), planned positions ->
   ``nav_msgs/Path`` of ECEF poses;
 - :mod:`.navsat` -- ECEF position -> WGS-84 geodetic coordinates -> ``sensor_msgs/NavSatFix``;
@@ -39,6 +42,8 @@ from .frames import (BODY_FRAME, dcm_from_ros_quaternion, EARTH_FRAME, ENU_FROM_
 from .navsat import (ecef_from_geodetic, geodetic_from_ecef, navsat_codec, navsat_from_position,
                      NAVSAT_VALUES, navsat_values, position_from_navsat, WGS84_A_M, WGS84_E2,
                      WGS84_F)
+from .plans import (plan_feedback, plan_profile, plan_request_from_goal, plan_result,
+                    plan_summary_from_summary, plan_trajectory, PlanRequest)
 from .profiles import joint_trajectory_from_profile, profile_from_joint_trajectory, ProfileSeries
 from .stamps import (clock_from_seconds, duration_from_seconds, nanoseconds_from_seconds,
                      nanoseconds_from_time, NS_PER_S, seconds_from_duration,
@@ -71,4 +76,6 @@ __all__ = [
     'path_from_positions', 'positions_from_path',
     'STATUS_LEVELS', 'NodeStatus', 'diagnostic_array_from_status', 'status_from_diagnostic_array',
     'check_rotation', 'finite_array', 'finite_scalar', 'finite_vector3',
+    'PlanRequest', 'plan_request_from_goal', 'plan_feedback', 'plan_summary_from_summary',
+    'plan_profile', 'plan_trajectory', 'plan_result',
 ]

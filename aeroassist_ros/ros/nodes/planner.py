@@ -12,13 +12,23 @@ their problem from the profile message. For the declared inverse problems (cases
 publishes the prescribed output laws, sampled every ``profile_sample_period_s`` with their
 exact rates. Both are transient local, so a subscriber that starts later (the inverse
 simulation, a recorder, RViz) still gets them. Then it stays up, reporting its status, until it
-is stopped.
+is stopped. This is ``mode: run`` (the default, what a graph run starts).
+
+With ``mode: serve`` it publishes nothing of a scenario and instead serves the planning action
+``plan_plane_change`` (aeroassist_msgs/action/PlanPlaneChange,
+:class:`~aeroassist_ros.ros.plan_action.PlanActionServer`) until it is stopped: the planner
+settings of an optimal scenario (its ``planner`` section), or of
+``config/planner/plane_change.yaml`` for the others, with the scenario's vehicle and atmosphere,
+are what a goal's 0 and "" keep. For use outside a run: ``ros2 run aeroassist_ros
+trajectory_planner --ros-args -p mode:=serve -p recorder_subscribers:=0``, then ``ros2 action
+send_goal /plan_plane_change aeroassist_msgs/action/PlanPlaneChange "{delta_i_final: 0.1745}"
+--feedback``.
 
 Topics (see :mod:`.contract`):
 publishes ``guidance/profile`` (trajectory_msgs/JointTrajectory: ``joint_names`` are
 output names, ``positions`` values in SI, ``velocities`` rates, ``time_from_start`` the
 time from the start of the run), ``guidance/path`` (nav_msgs/Path in ``earth``, optimal
-scenarios) and ``status``.
+scenarios) and ``status``; serves the action ``plan_plane_change`` (``mode: serve``).
 ROS parameters: ``scenario``, ``overrides`` and the scenario's values (see
 :func:`~aeroassist_ros.ros.runtime.declare_scenario`), and :class:`PlannerNodeConfig`.
 """
@@ -35,7 +45,7 @@ from typing import Any
 import numpy as np
 
 from .. import convert
-from ..contract import plan_to_joints
+from ..convert import plan_profile
 from ..node import EXIT_OK, GraphNode, GraphNodeConfig, main as node_main
 from ...core.config.params import param
 from ...core.earth.frames import DEFAULT_EARTH
@@ -59,6 +69,15 @@ class PlannerNodeConfig(GraphNodeConfig):
     profile_sample_period_s: float = param(
         1.0, unit='s', minimum=1e-3, maximum=1e3,
         description='Sampling period of the prescribed laws published for cases 1 to 3')
+    mode: str = param(
+        'run', unit='1', choices=('run', 'serve'),
+        description="run: publish the scenario's laws or plan once (the graph run); serve: "
+                    'serve the action plan_plane_change until stopped, publishing nothing of '
+                    'the scenario')
+    planners_kept: int = param(
+        2, unit='1', minimum=1, maximum=16,
+        description='serve: built planners (CasADi and IPOPT objects) kept for reuse, one per '
+                    'distinct goal settings and vehicle, the most recent ones')
 
 
 def prescribed_profile(config: InverseConfig, period_s: float
@@ -104,15 +123,10 @@ def planned_path(result: Any, radius_m: float) -> tuple[np.ndarray, np.ndarray] 
     return t[keep], r[keep]
 
 
-def plan_profile(profiles: dict[str, np.ndarray]
-                 ) -> dict[str, tuple[np.ndarray, np.ndarray, None]]:
-    """Select the planner profiles published on ``guidance/profile`` (``PLAN_JOINTS``)."""
-    t = np.asarray(profiles['time_s'], dtype=float)
-    return {joint: (t, values, None) for joint, values in plan_to_joints(profiles).items()}
-
-
 def _run(gn: GraphNode) -> int:
     scenario = gn.load_scenario()
+    if gn.config.mode == 'serve':
+        return _serve(gn, scenario)
     started = time.perf_counter()
     path = None
     values: dict[str, Any] = {}
@@ -149,6 +163,36 @@ def _run(gn: GraphNode) -> int:
         gn.idle(0.1)
         gn.maybe_report('OK', message)
     gn.final = ('OK', f'stopped by {gn.stop.signal_name} ({message})')
+    return EXIT_OK
+
+
+def _serve(gn: GraphNode, scenario: Any) -> int:
+    """``mode: serve``: the action ``plan_plane_change`` until the node is stopped."""
+    from ..plan_action import ACTION_NAME, PlanActionServer
+    if scenario.kind == 'optimal':
+        config, source = scenario.config.planner, f'the planner settings of {scenario.name}'
+    else:
+        from ...core.planner.problems.plane_change import load_plane_change_config
+        config, source = load_plane_change_config(), 'config/planner/plane_change.yaml'
+    server = PlanActionServer(gn, config, scenario.vehicle, scenario.atmosphere,
+                              gn.config.planners_kept)
+    message = (f'serving {ACTION_NAME} ({source}, vehicle {scenario.vehicle.name}); one goal '
+               'at a time')
+    gn.log.info(message)
+    gn.report('OK', message, mode='serve', scenario=scenario.name, **server.counts)
+    try:
+        while not gn.stop.requested:
+            gn.idle(0.05)  # the executor serves goals, cancels and results in between
+            if gn.status_due():
+                state = 'planning' if server.busy else 'idle'
+                gn.report('OK', f'{message}; {state}', **server.counts)
+        server.stop()
+        while server.busy:  # the running plan stops at its next IPOPT iteration
+            gn.idle(0.05)
+    finally:
+        server.destroy()
+    gn.final = ('OK', f'stopped by {gn.stop.signal_name} ({message}; goals: '
+                + ', '.join(f'{n} {k}' for k, n in server.counts.items()) + ')')
     return EXIT_OK
 
 

@@ -1,0 +1,187 @@
+# Copyright 2026 aeroassist_ros maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""
+The planning action ``plan_plane_change`` of the trajectory_planner node (``mode: serve``).
+
+The node runs as a process of its own in a private ROS domain; an action client in the test
+process sends goals on a small problem (6 intervals of degree 4, one start, one coast
+refinement: seconds), and the results are compared with the core planner's for the same
+settings, computed here (the same numbers, bit for bit).
+"""
+
+import math
+import time
+
+from aeroassist_ros.core.mission.scenarios import load_scenario
+from aeroassist_ros.core.planner.problems.plane_change import PlaneChangePlanner
+import pytest
+
+pytestmark = pytest.mark.ros
+
+SCENARIO = 'optimal_5deg'
+#: The node's configured planner (a goal changes the intervals only): small and quick.
+OVERRIDES = ['planner.coarse_start=false', 'planner.guess.starts=1',
+             'planner.transcription.degree=4', 'planner.mesh_refinements=0',
+             'planner.coast_refinements=1']
+INTERVALS = 6
+DELTA_I_RAD = math.radians(5.0)
+
+
+class ActionClient:
+    """An rclpy action client of ``plan_plane_change`` in its own context and domain."""
+
+    def __init__(self, domain_id: int) -> None:
+        import rclpy
+        from rclpy.action import ActionClient as RclpyActionClient
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.node import Node
+        from rclpy.signals import SignalHandlerOptions
+
+        from aeroassist_msgs.action import PlanPlaneChange
+        self.action_type = PlanPlaneChange
+        self.context = rclpy.context.Context()
+        rclpy.init(context=self.context, domain_id=domain_id,
+                   signal_handler_options=SignalHandlerOptions.NO)
+        self.node = Node('plan_action_client', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.client = RclpyActionClient(self.node, PlanPlaneChange, 'plan_plane_change')
+
+    def spin_until(self, condition, timeout_s: float, what: str):
+        deadline = time.monotonic() + timeout_s
+        while not condition():
+            if time.monotonic() > deadline:
+                pytest.fail(f'timed out after {timeout_s} s waiting for {what}')
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def goal(self, **fields):
+        goal = self.action_type.Goal()
+        for key, value in fields.items():
+            setattr(goal, key, value)
+        return goal
+
+    def send(self, goal, feedback: list):
+        """Send a goal; return its (accepted) goal handle."""
+        future = self.client.send_goal_async(
+            goal, feedback_callback=lambda msg: feedback.append(msg.feedback))
+        self.spin_until(future.done, 30.0, 'the goal response')
+        handle = future.result()
+        assert handle.accepted
+        return handle
+
+    def result(self, handle, timeout_s: float = 240.0):
+        """Wait for a goal's result: (status, result)."""
+        future = handle.get_result_async()
+        self.spin_until(future.done, timeout_s, 'the result')
+        response = future.result()
+        return response.status, response.result
+
+    def close(self) -> None:
+        import rclpy
+        self.client.destroy()
+        self.executor.shutdown(timeout_sec=0.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+@pytest.fixture
+def served(node_processes, private_domain):
+    """Start the planner node in ``mode: serve`` and a client that found its action server."""
+    node = node_processes.start(
+        'aeroassist_ros.ros.nodes.planner', '--ros-args', '-p', 'mode:=serve', '-p',
+        'recorder_subscribers:=0', '-p', f'scenario:={SCENARIO}', '-p',
+        'overrides:=[' + ', '.join(f"'{o}'" for o in OVERRIDES) + ']',
+        name='trajectory_planner', env=private_domain)
+    client = ActionClient(int(private_domain['ROS_DOMAIN_ID']))
+    try:
+        deadline = time.monotonic() + 90.0
+        while not client.client.server_is_ready():
+            assert node.alive, node.output()
+            assert time.monotonic() < deadline, node.output()
+            client.executor.spin_once(timeout_sec=0.1)
+        yield node, client
+    finally:
+        client.close()
+
+
+def _core_plan(delta_i_deg: float, intervals: int):
+    scenario = load_scenario(SCENARIO, OVERRIDES)
+    config = scenario.config.planner.with_overrides({'transcription.intervals': intervals})
+    planner = PlaneChangePlanner(config, scenario.vehicle, scenario.atmosphere)
+    return planner.solve(delta_i_deg)
+
+
+def test_a_goal_plans_with_feedback_and_a_cancelled_goal_ends_canceled(served):
+    from action_msgs.msg import GoalStatus
+
+    from aeroassist_ros.ros import convert
+    node, client = served
+    goal = client.goal(delta_i_final=DELTA_I_RAD, intervals=INTERVALS)
+    feedback: list = []
+    status, result = client.result(client.send(goal, feedback))
+    assert status == GoalStatus.STATUS_SUCCEEDED, (result.message, node.output()[-3000:])
+    assert result.success, result.message
+
+    # Feedback once per IPOPT iteration, numbered from 0 within each solve.
+    assert feedback, 'no feedback'
+    keys = [(f.solve, f.iteration) for f in feedback]
+    assert keys == sorted(keys) and len(set(keys)) == len(keys)
+    for before, after in zip(feedback, feedback[1:]):
+        assert (after.iteration == before.iteration + 1 if after.solve == before.solve
+                else after.solve == before.solve + 1 and after.iteration == 0)
+    assert feedback[0].stage == 'start: sustained glide' and feedback[0].iteration == 0
+
+    # The summary is the core planner's for the same settings.
+    request = convert.plan_request_from_goal(goal)
+    plan = _core_plan(request.delta_i_deg, INTERVALS)
+    expected = convert.plan_summary_from_summary(plan.summary())
+    got = result.summary
+    for field in ('delta_i_target', 'delta_i_final', 'propellant_fraction',
+                  'propulsive_propellant_fraction', 'final_mass', 'max_heat_rate',
+                  'max_wall_temperature', 'heat_rate_limit', 'wall_temperature_limit',
+                  'min_altitude', 'interface_entry_time', 'interface_exit_time',
+                  'circularization_time', 'final_orbit_radius', 'final_orbit_eccentricity',
+                  'final_orbit_inclination', 'constraint_violation'):
+        assert getattr(got, field) == getattr(expected, field), field  # the same numbers
+    assert got.solver_status == expected.solver_status
+    assert got.iterations == expected.iterations == sum(plan.iterations.values())
+    assert len(feedback) == sum(n + 1 for n in plan.iterations.values())
+    # The profile: the joints of guidance/profile on the plan's time axis.
+    profile = convert.profile_from_joint_trajectory(result.profile)
+    assert {'angle_of_attack', 'bank_angle', 'speed', 'thrust', 'time'} <= set(profile)
+    assert profile['time'].values[-1] == plan.profiles['time_s'][-1]
+
+    # A second goal, cancelled after its first feedback, ends CANCELED at once.
+    feedback = []
+    handle = client.send(goal, feedback)
+    client.spin_until(lambda: feedback, 60.0, 'the first feedback')
+    cancelled = time.monotonic()
+    cancel = handle.cancel_goal_async()
+    client.spin_until(cancel.done, 10.0, 'the cancel response')
+    assert cancel.result().goals_canceling
+    status, result = client.result(handle, timeout_s=30.0)
+    took = time.monotonic() - cancelled
+    assert status == GoalStatus.STATUS_CANCELED, (result.message, node.output()[-3000:])
+    assert not result.success and 'canceled' in result.message, node.output()[-3000:]
+    assert took < 10.0, took
+    assert len(feedback) < sum(n + 1 for n in plan.iterations.values())
+    assert node.alive
+    assert node.stop() == 0, node.output()
+
+
+def test_bad_goals_are_aborted_with_their_reason(served):
+    from action_msgs.msg import GoalStatus
+    node, client = served
+    for fields, words in (({'delta_i_final': 0.0}, ['delta_i_final', 'must lie in (0']),
+                          ({'delta_i_final': -0.1}, ['delta_i_final', '-0.1']),
+                          ({'delta_i_final': DELTA_I_RAD, 'vehicle': 'no_such_vehicle'},
+                           ['unknown vehicle', 'no_such_vehicle']),
+                          ({'delta_i_final': DELTA_I_RAD, 'heat_rate_limit': -1.0},
+                           ['heat_rate_limit'])):
+        status, result = client.result(client.send(client.goal(**fields), []), 30.0)
+        assert status == GoalStatus.STATUS_ABORTED, fields
+        assert not result.success
+        for word in words:
+            assert word in result.message, (word, result.message)
+    assert node.alive
+    assert node.stop() == 0, node.output()
