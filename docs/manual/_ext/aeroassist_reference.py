@@ -4,14 +4,15 @@
 Sphinx directives that generate the manual's reference tables from the code, at build time.
 
 Nothing here is copied by hand: the topics come from :data:`aeroassist_ros.ros.contract.TOPICS`
-(and :data:`~aeroassist_ros.ros.contract.DIAGNOSTICS`), every node's parameters from the
+(and :data:`~aeroassist_ros.ros.contract.DIAGNOSTICS`), the actions from
+:data:`~aeroassist_ros.ros.contract.ACTIONS`, every node's parameters from the
 configuration class its module declares (a :class:`~aeroassist_ros.core.config.params.Config`
 subclass defined in ``aeroassist_ros.ros.nodes.<module>``; settable while running: the
 module's ``DYNAMIC``), the configuration files' keys from their classes' declarations, and the
 command line from its argument parser.
 
-Directives: ``aeroassist-topics``, ``aeroassist-node-parameters`` (every node, one section
-each), ``aeroassist-config DOTTED.CLASS`` (option ``:prefix:``) and ``aeroassist-cli``.
+Directives: ``aeroassist-topics``, ``aeroassist-actions``, ``aeroassist-node-parameters``
+(every node, one section each), ``aeroassist-config DOTTED.CLASS`` (option ``:prefix:``) and ``aeroassist-cli``.
 """
 
 from __future__ import annotations
@@ -117,6 +118,16 @@ class TopicsDirective(SphinxDirective):
                       (0, 1))]
 
 
+class ActionsDirective(SphinxDirective):
+    """The graph nodes' actions: name, type, server, what it does (from ros/contract.py)."""
+
+    def run(self) -> list[nodes.Node]:
+        from aeroassist_ros.ros import contract
+        rows = [[a.name, a.type_name, a.server, a.description]
+                for a in contract.ACTIONS.values()]
+        return [table(['action', 'type', 'server', 'goal, feedback, result'], rows, (0, 1))]
+
+
 class NodeParametersDirective(SphinxDirective):
     """One section per node with its parameters (declared in its configuration class)."""
 
@@ -170,6 +181,7 @@ class CliDirective(SphinxDirective):
 def setup(app: Any) -> dict[str, Any]:
     """Register the directives."""
     app.add_directive('aeroassist-topics', TopicsDirective)
+    app.add_directive('aeroassist-actions', ActionsDirective)
     app.add_directive('aeroassist-node-parameters', NodeParametersDirective)
     app.add_directive('aeroassist-config', ConfigDirective)
     app.add_directive('aeroassist-cli', CliDirective)
