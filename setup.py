@@ -30,6 +30,7 @@ setup(
         (f'share/{PACKAGE}', ['package.xml']),
         *_tree('config'),
         *_tree('launch'),
+        *_tree('layouts'),
     ],
     install_requires=['setuptools'],
     # colcon test runs pytest only for a package that declares it (else unittest, which finds

@@ -99,6 +99,8 @@ def test_colcon_build_and_test_in_a_scratch_workspace(tmp_path):
         assert (share / rel).is_file(), f'{rel} not installed under share/{PACKAGE}/'
     for rel in sorted(p.relative_to(ROOT) for p in (ROOT / 'launch').rglob('*.py')):
         assert (share / rel).is_file(), f'{rel} not installed under share/{PACKAGE}/'
+    for rel in sorted(p.relative_to(ROOT) for p in (ROOT / 'layouts').iterdir()):
+        assert (share / rel).is_file(), f'{rel} not installed under share/{PACKAGE}/'
 
     # The installed executable runs from the install tree (as `ros2 run` would start it).
     installed = sorted(p for p in (ws / 'install').iterdir() if (p / 'share').is_dir())
@@ -180,6 +182,8 @@ def test_pip_install_puts_data_files_and_scripts_in_the_prefix(tmp_path):
     assert (share / 'package.xml').is_file()
     assert (target / 'share' / 'ament_index' / 'resource_index' / 'packages' / PACKAGE).is_file()
     assert any((share / 'config' / 'vehicles').glob('*.yaml'))
+    for layout in (ROOT / 'layouts').iterdir():
+        assert (share / 'layouts' / layout.name).is_file(), f'{layout.name} not installed'
 
 
 #: Python libraries imported by the package -> their rosdep key (rosdistro rosdep/python.yaml

@@ -46,6 +46,31 @@ def config_dir() -> Path:
                             "set AEROASSIST_CONFIG_DIR to the package's config/ folder")
 
 
+def layouts_dir() -> Path:
+    """
+    Directory of the viewer layouts (Foxglove, PlotJuggler, RViz2): ``layouts/``.
+
+    ``layouts/`` of a source checkout, else ``share/aeroassist_ros/layouts`` of the install
+    prefix that holds this module (what ``ros2 pkg prefix --share aeroassist_ros`` and the
+    ament index give for an install).
+
+    Raises
+    ------
+    FileNotFoundError
+        When neither holds the RViz2 configuration ``aeroassist.rviz``.
+
+    """
+    here = Path(__file__).resolve()
+    candidates = [c for ancestor in here.parents
+                  for c in (ancestor / 'layouts', ancestor / 'share' / PACKAGE / 'layouts')]
+    candidates.append(Path(sys.prefix) / 'share' / PACKAGE / 'layouts')
+    for candidate in candidates:
+        if (candidate / 'aeroassist.rviz').is_file():
+            return candidate
+    raise FileNotFoundError(f'{PACKAGE} layouts not found (looked in '
+                            f'{", ".join(str(c) for c in candidates[:4])}, ...)')
+
+
 def data_path(name: str) -> Path:
     """Path of a data file shipped inside the core package (``core/models/aero/data/<name>``)."""
     path = Path(__file__).resolve().parents[1] / 'models' / 'aero' / 'data' / name
