@@ -184,7 +184,7 @@ class PlanActionServer:
         return outcome, convert.plan_result(success, message, summary, plan.profiles)
 
     def _reporter(self, goal_handle: Any) -> Callable[[str, Any], bool]:
-        """Make the ``on_iteration`` of a goal: feedback per iteration; True once a stop is asked."""
+        """Make the ``on_iteration`` of a goal: feedback per iteration; True once a stop is due."""
         solves = [-1]
 
         def on_iteration(stage: str, report: Any) -> bool:
