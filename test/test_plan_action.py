@@ -185,3 +185,47 @@ def test_bad_goals_are_aborted_with_their_reason(served):
             assert word in result.message, (word, result.message)
     assert node.alive
     assert node.stop() == 0, node.output()
+
+
+def test_a_goal_keeps_the_configured_settings_it_leaves_at_zero():
+    from aeroassist_msgs.action import PlanPlaneChange
+
+    from aeroassist_ros.ros import convert
+    goal = PlanPlaneChange.Goal(delta_i_final=math.radians(10.0))
+    request = convert.plan_request_from_goal(goal)
+    assert request.delta_i_deg == pytest.approx(10.0, rel=1e-15)
+    assert request.vehicle == '' and request.changes == {}
+    goal = PlanPlaneChange.Goal(delta_i_final=0.1, vehicle=' reference_spacecraft ',
+                                intervals=12, max_iterations=300, starts=3,
+                                heat_rate_limit=4.0e5, wall_temperature_limit=1500.0)
+    request = convert.plan_request_from_goal(goal)
+    assert request.vehicle == 'reference_spacecraft'
+    assert request.changes == {'transcription.intervals': 12, 'ipopt.max_iterations': 300,
+                               'guess.starts': 3, 'heat_rate_limit_W_cm2': 40.0,
+                               'wall_temperature_limit_K': 1500.0}
+    for bad in (0.0, -0.1, math.nan, math.pi / 2):
+        with pytest.raises(ValueError, match='delta_i_final'):
+            convert.plan_request_from_goal(PlanPlaneChange.Goal(delta_i_final=bad))
+    with pytest.raises(ValueError, match='wall_temperature_limit'):
+        convert.plan_request_from_goal(PlanPlaneChange.Goal(delta_i_final=0.1,
+                                                            wall_temperature_limit=-1.0))
+
+
+def test_a_plan_summary_goes_to_si_units():
+    from aeroassist_ros.ros import convert
+    summary = {'delta_i_target_deg': 10.0, 'delta_i_final_deg': 9.5,
+               'propellant_fraction': 0.2, 'final_mass_kg': 3000.0,
+               'max_heat_rate_W_cm2': 49.0, 'max_wall_temperature_K': 1600.0,
+               'heat_rate_limit_W_cm2': 50.0, 'wall_temperature_limit_K': 1666.0,
+               'min_altitude_m': 70e3, 'final_orbit': None,
+               'timeline_s': {'interface_entry': 1000.0, 'interface_exit': 2000.0,
+                              'circularization': 4000.0},
+               'ipopt': {'status': 'Solve_Succeeded', 'iterations': 42,
+                         'constraint_violation': 1e-9},
+               'propulsive_comparison': {'propellant_fraction': 0.3}, 'solve_time_s': 2.5}
+    msg = convert.plan_summary_from_summary(summary)
+    assert msg.delta_i_target == math.radians(10.0) and msg.delta_i_final == math.radians(9.5)
+    assert msg.max_heat_rate == 49.0e4 and msg.heat_rate_limit == 50.0e4
+    assert msg.propulsive_propellant_fraction == 0.3 and msg.iterations == 42
+    assert msg.solver_status == 'Solve_Succeeded' and msg.solve_time == 2.5
+    assert math.isnan(msg.final_orbit_radius) and math.isnan(msg.final_orbit_inclination)

@@ -118,7 +118,9 @@ class PlanActionServer:
     async def _execute(self, goal_handle: Any) -> Any:
         """Plan in a worker thread and wait for it (the executor serves cancels meanwhile)."""
         from rclpy.task import Future
-        done: Any = Future()
+        # Bound to the executor: its completion (in the worker) wakes the executor, which
+        # resumes this coroutine.
+        done: Any = Future(executor=self.graph_node.node.executor)
         self._worker = threading.Thread(target=self._work, args=(goal_handle, done),
                                         name=ACTION_NAME, daemon=True)
         self._worker.start()
@@ -156,6 +158,9 @@ class PlanActionServer:
     def _stop_requested(self, goal_handle: Any) -> bool:
         return self._stopping or goal_handle.is_cancel_requested
 
+    def _stop_reason(self) -> str:
+        return 'the node is stopping' if self._stopping else 'canceled'
+
     def _plan(self, goal_handle: Any) -> tuple[str, Any]:
         """Plan one goal: (outcome, ``PlanPlaneChange.Result``)."""
         from ..core.planner.solve import PlannerError
@@ -173,11 +178,12 @@ class PlanActionServer:
             plan = planner.solve(request.delta_i_deg, on_iteration=on_iteration)
         except PlannerError as error:
             if self._stop_requested(goal_handle):
-                return 'canceled', convert.plan_result(
-                    False, f'canceled: IPOPT stopped ({error.status})')
+                return 'canceled', convert.plan_result(False, f'{self._stop_reason()}: IPOPT '
+                                                       f'stopped ({error.status})')
             return 'aborted', convert.plan_result(False, str(error))
         if self._stop_requested(goal_handle):
-            return 'canceled', convert.plan_result(False, 'canceled (the plan was complete)')
+            return 'canceled', convert.plan_result(False, f'{self._stop_reason()} (the plan '
+                                                   'was complete)')
         summary = plan.summary()
         success, message = _verdict(plan)
         outcome = 'succeeded' if success else 'aborted'
