@@ -229,3 +229,24 @@ def test_a_plan_summary_goes_to_si_units():
     assert msg.propulsive_propellant_fraction == 0.3 and msg.iterations == 42
     assert msg.solver_status == 'Solve_Succeeded' and msg.solve_time == 2.5
     assert math.isnan(msg.final_orbit_radius) and math.isnan(msg.final_orbit_inclination)
+
+
+def test_one_goal_at_a_time_and_sigint_aborts_the_running_plan(served):
+    import signal
+
+    from action_msgs.msg import GoalStatus
+    node, client = served
+    goal = client.goal(delta_i_final=DELTA_I_RAD, intervals=INTERVALS)
+    feedback: list = []
+    handle = client.send(goal, feedback)
+    result = handle.get_result_async()
+    client.spin_until(lambda: feedback, 60.0, 'the first feedback')
+    second = client.client.send_goal_async(goal)
+    client.spin_until(second.done, 30.0, 'the second goal response')
+    assert not second.result().accepted  # one goal at a time
+    node.send_signal(signal.SIGINT)
+    client.spin_until(result.done, 30.0, 'the result of the stopped plan')
+    assert result.result().status == GoalStatus.STATUS_ABORTED
+    assert 'the node is stopping' in result.result().result.message
+    assert node.wait(30) == 0, node.output()
+    assert 'goal rejected: a plan is being computed' in node.output()

@@ -189,6 +189,8 @@ def _serve(gn: GraphNode, scenario: Any) -> int:
         server.stop()
         while server.busy:  # the running plan stops at its next IPOPT iteration
             gn.idle(0.05)
+        for _ in range(4):  # send its result to the clients waiting for it
+            gn.idle(0.05)
     finally:
         server.destroy()
     gn.final = ('OK', f'stopped by {gn.stop.signal_name} ({message}; goals: '
