@@ -44,7 +44,7 @@ def _campaign(tmp_path, duration=0.5, timeout=600.0, name='short'):
 
 
 def _without_times(records):
-    return [{k: v for k, v in r.items() if k not in ('wall_time_s', 'worker_pid')}
+    return [{k: v for k, v in r.items() if k not in ('wall_time_s', 'worker_pid', 'worker_peak_rss_MB')}
             for r in records]
 
 

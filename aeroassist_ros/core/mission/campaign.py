@@ -253,7 +253,8 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
 
     The record: ``index``, ``seed``, ``sampled`` (the dispersed values), ``status`` (``ok`` or
     ``failed``), ``reason`` (why it failed), ``outcome`` (:func:`_outcome`), ``wall_time_s``,
-    ``fan`` (decimated time [s], altitude [m] and Delta i [rad], for the figures).
+    ``fan`` (decimated time [s], altitude [m] and Delta i [rad], for the figures), and the
+    worker's ``worker_pid`` and peak resident memory so far ``worker_peak_rss_MB``.
     """
     from .optimal import run_optimal_scenario
     from .runner import run_inverse_scenario
@@ -293,6 +294,8 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
                              f'{last.lineno})')
     record['wall_time_s'] = time.perf_counter() - started
     record['worker_pid'] = os.getpid()
+    import resource
+    record['worker_peak_rss_MB'] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return record
 
 
