@@ -191,7 +191,7 @@ def test_pip_install_puts_data_files_and_scripts_in_the_prefix(tmp_path):
 PYTHON_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'python3-yaml',
                'matplotlib': 'python3-matplotlib', 'tqdm': 'python3-tqdm',
                'casadi': 'casadi-pip', 'mcap': 'mcap-ros2-support',
-               'mcap_ros2': 'mcap-ros2-support', 'ussa1976': None}
+               'mcap_ros2': 'mcap-ros2-support', 'ussa1976': None, 'dask': None}
 #: Optional libraries, imported only by a function that says how to install them.
 OPTIONAL = {'pandas'}
 #: ROS packages that are not installed from PyPI here (ros2launch), imported by the launch file.
