@@ -433,20 +433,21 @@ needs_bag_histories = pytest.mark.skipif(
 JOINT_STATE = 'sensor_msgs/msg/JointState'
 
 
-def write_graph_bag(histories, bag_dir, scenario, chunk_size=786_432):
+def write_graph_bag(histories, bag_dir, scenario, chunk_size=786_432, typed=True):
     """
     Write the histories of a core run as the node graph records them (notes/topics contract).
 
     ``state/vector`` at t_0 .. t_n (the last is the final state), ``controls``,
     ``state/flight`` and ``guidance/commands`` at the steps t_0 .. t_n-1; stamps in integer
-    ns; the recorder's own writer (rosbag2 layout) with ``custom_data`` scenario.
+    ns; the recorder's own writer (rosbag2 layout) with ``custom_data`` scenario. ``typed``:
+    the aeroassist_msgs messages of today's graph; otherwise every topic a
+    ``sensor_msgs/JointState``, as bags recorded before the interface package have them.
     """
-    from aeroassist_ros.bags.definitions import message_definition
+    from aeroassist_ros.bags.definitions import float64_fields, message_definition
     from aeroassist_ros.bags.writer import BagWriter
     from aeroassist_ros.core.dynamics.rigid_body import RIGID_BODY_STATES
     from aeroassist_ros.ros.nodes.recorder import RecorderConfig
     from mcap_ros2._dynamic import serialize_dynamic
-    encode = serialize_dynamic(JOINT_STATE, message_definition(JOINT_STATE)[1])[JOINT_STATE]
     t = histories['t']
     n = len(t)
     times = np.append(t, float(histories['final_time']))
@@ -462,18 +463,49 @@ def write_graph_bag(histories, bag_dir, scenario, chunk_size=786_432):
     command_rows = np.column_stack([histories[k] for k in command_keys]
                                    + [histories['derived/cost'],
                                       histories['derived/newton_iterations']])
+    types = dict.fromkeys(('state/vector', 'controls', 'state/flight', 'guidance/commands'),
+                          JOINT_STATE)
+    if typed:
+        types = {'state/vector': 'aeroassist_msgs/msg/VehicleState',
+                 'controls': 'aeroassist_msgs/msg/VehicleControls',
+                 'state/flight': 'aeroassist_msgs/msg/FlightOutputs',
+                 'guidance/commands': 'aeroassist_msgs/msg/GuidanceCommands'}
+    definitions = {topic: message_definition(kind)[1] for topic, kind in types.items()}
+    encoders = {topic: serialize_dynamic(kind, definitions[topic])[kind]
+                for topic, kind in types.items()}
+
+    def typed_message(topic, names, values):
+        """The typed message of the JointState ``names`` and ``values``, as a dict."""
+        value = dict(zip(names, (float(v) for v in values)))
+        fields = float64_fields(definitions[topic])
+        if topic == 'state/vector':
+            return {**dict(zip(fields, values[:-1])), 'step': int(values[-1])}
+        if topic == 'controls':
+            return {'thrust_mode': 1 if 'pulse_frequency' in value else 0,
+                    **{name: value.get(name, 0.0) for name in fields}}
+        if topic == 'state/flight':
+            return {name: value.get(name, math.nan) for name in fields}
+        laws = [name[8:] for name in names if name.startswith('desired/')]
+        return {**{name: value.get(f'command/{name}', 0.0) for name in fields},
+                'desired_names': laws, 'desired': [value[f'desired/{law}'] for law in laws],
+                'cost': value['cost'], 'residual': 0.0,
+                'newton_iterations': int(value['newton_iterations'])}
+
     with BagWriter(bag_dir, RecorderConfig(chunk_size_bytes=chunk_size),
                    custom_data={'scenario': scenario}) as bag:
-        channels = {name: bag.add_topic(f'/{name}', JOINT_STATE) for name in (
-            'state/vector', 'controls', 'state/flight', 'guidance/commands')}
+        channels = {name: bag.add_topic(f'/{name}', types[name]) for name in types}
 
         def put(topic, k, names, values):
             stamp = int(round(times[k] * 1e9))
-            data = encode({'header': {'stamp': {'sec': stamp // 10**9,
-                                                'nanosec': stamp % 10**9}, 'frame_id': ''},
-                           'name': list(names), 'position': [float(v) for v in values],
-                           'velocity': [], 'effort': []})
-            bag.write(channels[topic], data, stamp + k % 7, stamp + k % 7)
+            header = {'stamp': {'sec': stamp // 10**9, 'nanosec': stamp % 10**9},
+                      'frame_id': ''}
+            if typed:
+                message = {'header': header, **typed_message(topic, names, values)}
+            else:
+                message = {'header': header, 'name': list(names),
+                           'position': [float(v) for v in values], 'velocity': [],
+                           'effort': []}
+            bag.write(channels[topic], encoders[topic](message), stamp + k % 7, stamp + k % 7)
 
         for k in range(n + 1):
             put('state/vector', k, [*RIGID_BODY_STATES, 'impulse_excess', 'step'],
@@ -486,11 +518,12 @@ def write_graph_bag(histories, bag_dir, scenario, chunk_size=786_432):
     return bag_dir
 
 
-@pytest.fixture(scope='module')
-def bag_dir(run_dirs, tmp_path_factory):
+@pytest.fixture(scope='module', params=['typed', 'joint_state'])
+def bag_dir(run_dirs, tmp_path_factory, request):
+    """A bag of case1 as the graph records it today (typed) and as it did before (JointState)."""
     histories = read_histories(run_dirs / 'case1' / 'histories.npz')
     return write_graph_bag(histories, tmp_path_factory.mktemp('bags') / 'case1_bag', 'case1',
-                           chunk_size=4096)
+                           chunk_size=4096, typed=request.param == 'typed')
 
 
 @needs_bag_histories

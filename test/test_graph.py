@@ -29,6 +29,7 @@ from aeroassist_ros.core.mission.histories import read_histories
 from aeroassist_ros.core.mission.runner import run_scenario
 from aeroassist_ros.core.mission.scenarios import list_scenarios, load_scenario
 from aeroassist_ros.ros import contract
+from aeroassist_ros.ros.convert import VEHICLE_CONTROLS_FIELDS, VEHICLE_STATE_FIELDS
 from aeroassist_ros.ros.graph.run import NODE_CONFIGS, split_overrides
 import numpy as np
 import pytest
@@ -46,7 +47,7 @@ STEPS = 200
 #: Topics published once per step (and once more for the final state, for the dynamics').
 PER_STEP = {'/state/vector': STEPS + 1, '/clock': STEPS + 1, '/state/flight': STEPS + 1,
             '/state/odometry': STEPS + 1, '/state/navsat': STEPS + 1, '/controls': STEPS,
-            '/guidance/commands': STEPS}
+            '/guidance/commands': STEPS, '/tf': STEPS + 1}
 
 
 def _aeroassist(*args, env=None, timeout=240):
@@ -136,8 +137,15 @@ def test_the_bag_holds_every_message_published_without_gaps(runs):
 
 
 def _stamp(msg):
+    if hasattr(msg, 'transforms'):  # tf2_msgs/TFMessage: its transform's
+        msg = msg.transforms[0]
     stamp = msg.clock if hasattr(msg, 'clock') else msg.header.stamp
     return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def _values(msg, fields):
+    """The float64 ``fields`` of a decoded typed message, as an array."""
+    return np.array([getattr(msg, name) for name in fields], dtype=float)
 
 
 def test_the_bag_reads_back_identically_with_three_readers(runs):
@@ -146,22 +154,28 @@ def test_the_bag_reads_back_identically_with_three_readers(runs):
     from rosbags.rosbag2 import Reader
     from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
-    bag = runs['case1_onoff'] / 'graph' / 'bag'
-    topics = ('/state/vector', '/controls', '/state/flight', '/guidance/commands')
+    from aeroassist_msgs.msg import (FlightOutputs, GuidanceCommands, VehicleControls,
+                                     VehicleState)
 
-    from aeroassist_ros.ros.convert import FLIGHT_OUTPUT_FIELDS
+    bag = runs['case1_onoff'] / 'graph' / 'bag'
+    # The typed messages, field by field (every field but the header, in order).
+    fields = {topic: [name for name in kind.get_fields_and_field_types() if name != 'header']
+              for topic, kind in (('/state/vector', VehicleState), ('/controls', VehicleControls),
+                                  ('/state/flight', FlightOutputs),
+                                  ('/guidance/commands', GuidanceCommands))}
+    topics = tuple(fields)
+
+    def plain(value):
+        return [plain(v) for v in value] if isinstance(value, (list, tuple, np.ndarray)) \
+            else value
 
     def rows(messages):
         out = {}
         for topic, msg in messages:
             if topic not in topics:
                 continue
-            if hasattr(msg, 'name'):  # sensor_msgs/JointState
-                names, values = tuple(msg.name), tuple(float(v) for v in msg.position)
-            else:  # aeroassist_msgs/FlightOutputs, field by field
-                names = FLIGHT_OUTPUT_FIELDS
-                values = tuple(float(getattr(msg, name)) for name in names)
-            out.setdefault(topic, []).append((_stamp(msg), names, values))
+            values = tuple((name, plain(getattr(msg, name))) for name in fields[topic])
+            out.setdefault(topic, []).append((_stamp(msg), values))
         return out
 
     with BagReader(bag) as reader:
@@ -200,7 +214,7 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
     states = by_topic['/state/vector']
     assert set(states) == set(by_topic['/state/odometry']) == set(by_topic['/state/navsat'])
     for stamp in sorted(states)[::37]:
-        x = np.array(states[stamp].position[:14])
+        x = np.array([getattr(states[stamp], name) for name in VEHICLE_STATE_FIELDS[:14]])
         odometry = by_topic['/state/odometry'][stamp]
         assert (odometry.header.frame_id, odometry.child_frame_id) == ('earth', 'base_link')
         p = odometry.pose.pose.position
@@ -240,7 +254,7 @@ def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
     """Hits and misses (disturbed states) give the bytes a responder without prediction gives."""
     from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
     from aeroassist_ros.core.mission.model import build_model, surface_limits
-    from aeroassist_ros.ros.convert import joint_state_codec
+    from aeroassist_ros.ros.convert import vehicle_controls_codec, vehicle_state_codec
     from aeroassist_ros.ros.nodes.inverse import InverseResponder
 
     scenario = load_scenario(name, ['inverse.duration_s=4'])
@@ -255,8 +269,8 @@ def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
     plain, speculative = responders
     assert speculative.engine.redundant == redundant
     dynamics = StepIntegrator.for_problem(config, model)
-    states = joint_state_codec(contract.STATE_VECTOR_NAMES)
-    controls = joint_state_codec(plain.control_names)
+    states = vehicle_state_codec()
+    controls = vehicle_controls_codec(config.controls.thrust_mode)
     x = x0
     for k in range(plain.n_steps + 1):
         if k % 7 == 3:  # a disturbance the prediction cannot know: the next step is a miss
@@ -280,7 +294,7 @@ def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
 def test_speculation_gives_up_on_states_it_never_predicts():
     from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
     from aeroassist_ros.core.mission.model import build_model, surface_limits
-    from aeroassist_ros.ros.convert import joint_state_codec
+    from aeroassist_ros.ros.convert import vehicle_controls_codec, vehicle_state_codec
     from aeroassist_ros.ros.nodes.inverse import InverseResponder
 
     scenario = load_scenario('case1', ['inverse.duration_s=3'])
@@ -290,8 +304,8 @@ def test_speculation_gives_up_on_states_it_never_predicts():
     engine, x, u0 = trimmed_engine(config, model, limits, rates)
     dynamics = StepIntegrator.for_problem(config, model)
     responder = InverseResponder(engine, u0, model, StepIntegrator.for_problem(config, model))
-    states = joint_state_codec(contract.STATE_VECTOR_NAMES)
-    controls = joint_state_codec(responder.control_names)
+    states = vehicle_state_codec()
+    controls = vehicle_controls_codec(config.controls.thrust_mode)
     for k in range(responder.n_steps):
         reply = responder.compute(states.encode(k * DT_NS, [*x, 0.0, float(k)]), k * DT_NS)
         responder.speculate()
@@ -463,27 +477,21 @@ def compute(self, request, stamp_ns):
     if reply is not None and self.next_step - 1 == FAULT_STEP:
         values = np.array([*self.u, self.last.thrust_command])
         values[1] = np.nan
-        reply = self._controls.encode(stamp_ns, values)
+        reply = self._controls.encode_controls(stamp_ns, values)
     return reply
 InverseResponder.compute = compute
 """),
     # The dynamics node publishes the state of step FAULT_STEP with an infinite component.
     'inf_state': ('dynamics', """
 import numpy as np
-from aeroassist_ros.ros import convert
-_codec = convert.joint_state_codec
-def joint_state_codec(names):
-    codec = _codec(names)
-    if 'step' in names:
-        encode = codec.encode
-        def faulty(t_ns, values):
-            values = np.array(values, dtype=float)
-            if int(values[15]) == FAULT_STEP:
-                values[4] = np.inf
-            return encode(t_ns, values)
-        codec.encode = faulty
-    return codec
-convert.joint_state_codec = joint_state_codec
+from aeroassist_ros.ros.convert import vehicle
+_encode = vehicle.VehicleStateCodec.encode_state
+def faulty(self, t_ns, x, impulse_excess_Ns, step):
+    if step == FAULT_STEP:
+        x = np.array(x, dtype=float)
+        x[4] = np.inf
+    return _encode(self, t_ns, x, impulse_excess_Ns, step)
+vehicle.VehicleStateCodec.encode_state = faulty
 """),
     # The recorder's disk fills after 400 kB (partial write, then ENOSPC).
     'disk_full': ('recorder', """
@@ -526,10 +534,10 @@ def _executables(folder, fault):
 @pytest.mark.parametrize('fault, node, message', [
     ('nan_reply', 'dynamics',
      f'dynamics: ValueError: step {FAULT_STEP} (t = {FAULT_STEP / 10:.3f} s): controls: '
-     'JointState.position[1] (elevator) is nan: not a finite number'),
+     'VehicleControls.elevator is nan: not a finite number'),
     ('inf_state', 'inverse_simulation',
      f'inverse_simulation: ValueError: step {FAULT_STEP} (t = {FAULT_STEP / 10:.3f} s): '
-     'state/vector: JointState.position[4] (v_y_E) is inf: not a finite number'),
+     'state/vector: VehicleState.v_be_e_y is inf: not a finite number'),
 ])
 def test_a_non_finite_value_on_the_wire_ends_the_run_naming_topic_step_and_field(
         tmp_path, private_domain, fault, node, message):
@@ -545,9 +553,9 @@ def test_a_non_finite_value_on_the_wire_ends_the_run_naming_topic_step_and_field
     # and every reply before it, finite.
     with BagReader(launcher.out / 'bag') as reader:
         assert reader.complete
-        states = [(_stamp(m.message), np.array(m.message.position))
+        states = [(_stamp(m.message), _values(m.message, VEHICLE_STATE_FIELDS))
                   for m in reader.messages(['/state/vector'])]
-        controls = [(_stamp(m.message), np.array(m.message.position))
+        controls = [(_stamp(m.message), _values(m.message, VEHICLE_CONTROLS_FIELDS))
                     for m in reader.messages(['/controls'])]
     assert [t for t, _ in states] == [k * DT_NS for k in range(FAULT_STEP + 1)]
     assert all(np.all(np.isfinite(v)) for _, v in states[:FAULT_STEP])
@@ -814,7 +822,9 @@ def test_the_launch_file_starts_the_graph_with_the_recorder(monkeypatch):
     context.launch_configurations.update(namespace='sc1', use_sim_time='false')
     nodes = opaque.kwargs['function'](context)
     for node in nodes:
-        assert node.kwargs['ros_arguments'] == ['-r', '__ns:=/sc1', '-r', '/clock:=/sc1/clock']
+        assert node.kwargs['ros_arguments'] == ['-r', '__ns:=/sc1', '-r', '/clock:=/sc1/clock',
+                                                '-r', '/tf:=/sc1/tf',
+                                                '-r', '/tf_static:=/sc1/tf_static']
     assert set(contract.recorded_topics('/sc1')) <= set(nodes[0].kwargs['arguments'])
     for node in nodes[1:3]:
         assert node.kwargs['parameters'][-1]['use_sim_time'] is False

@@ -419,3 +419,145 @@ def test_flight_outputs_codec_puts_each_output_in_its_named_field():
     assert again.speed == 2 * 7300.25 and math.isnan(again.mach)
     with pytest.raises(ValueError, match=r"\['airspeed'\] have no field"):
         cv.flight_outputs_codec(['speed', 'airspeed'], 5e5, 1666.0)
+
+
+# -- the graph's own messages (aeroassist_msgs) and /tf ------------------------------------------
+
+def _typed_readers(type_name):
+    """Decoders of ``type_name`` by rosbags and by mcap_ros2, from its stored definition."""
+    from aeroassist_ros.bags.definitions import message_definition
+    from mcap_ros2._dynamic import generate_dynamic
+    from rosbags.typesys import get_typestore, get_types_from_msg, Stores
+    text = message_definition(type_name)[1]
+    store = get_typestore(Stores.EMPTY)
+    store.register(get_types_from_msg(text, type_name))
+    return (lambda data: store.deserialize_cdr(data, type_name)), \
+        generate_dynamic(type_name, text)[type_name]
+
+
+def _bits(values):
+    return np.asarray(values, dtype='<f8').tobytes()
+
+
+def test_vehicle_state_codec_is_lossless_on_every_reader():
+    """Every float64 to the bit (negative zero, subnormals, extremes) and the uint64 step."""
+    from aeroassist_msgs.msg import VehicleState
+    rng = np.random.default_rng(11)
+    x = rng.normal(size=14) * np.array([6.4e6] * 3 + [7e3] * 3 + [1.0] * 4 + [0.1] * 3 + [1e4])
+    x[3], x[7], x[11] = -0.0, 5e-324, np.nextafter(1.0, 2.0)
+    excess, step = -1.0 / 3.0, 2**40 + 3
+    t_ns = 1234 * cv.NS_PER_S + 567_890_123
+    codec = cv.vehicle_state_codec()
+    data = codec.encode_state(t_ns, x, excess, step)
+    assert data == codec.encode(t_ns, [*x, excess, float(step)])
+    msg = deserialize_message(data, VehicleState)
+    assert msg == cv.vehicle_state_message(x, excess, step, t_ns)
+    assert msg.step == step and msg.header.frame_id == 'earth'
+    fields = cv.VEHICLE_STATE_FIELDS
+    assert len(fields) == 15 and fields[-1] == 'impulse_excess'
+    assert _bits([getattr(msg, n) for n in fields]) == _bits([*x, excess])
+    stamp, values = codec.values(data, 'state/vector')
+    assert stamp == t_ns and _bits(values[:15]) == _bits([*x, excess]) and values[15] == step
+    # Another serializer's bytes (rclpy's, any padding) read through the general path.
+    stamp, values = codec.values(serialize_message(msg), 'state/vector')
+    assert _bits(values[:15]) == _bits([*x, excess]) and int(values[15]) == step
+    for decode in _typed_readers('aeroassist_msgs/msg/VehicleState'):
+        back = decode(data)
+        assert _bits([getattr(back, n) for n in fields]) == _bits([*x, excess])
+        assert back.step == step and back.header.stamp.nanosec == 567_890_123
+    bad = x.copy()
+    bad[4] = math.inf
+    with pytest.raises(ValueError, match=r'state/vector: VehicleState.v_be_e_y is inf'):
+        codec.values(codec.encode_state(t_ns, bad, excess, step), 'state/vector')
+    with pytest.raises(ValueError, match='not whole'):
+        codec.encode(t_ns, [*x, excess, 1.5])
+
+
+@pytest.mark.parametrize('mode, command', [('continuous', 'throttle'),
+                                           ('pulses', 'pulse_frequency')])
+def test_vehicle_controls_codec_fills_the_fields_of_its_thrust_mode(mode, command):
+    from aeroassist_msgs.msg import VehicleControls
+    codec = cv.vehicle_controls_codec(mode)
+    u = [1500.0 + 1e-9, -0.05, 1e-3, -0.0, 0.4 if mode == 'continuous' else 12.5]
+    t_ns = 42 * cv.NS_PER_S + 100_000_000
+    data = codec.encode_controls(t_ns, u)
+    msg = deserialize_message(data, VehicleControls)
+    assert msg.thrust_mode == (VehicleControls.THRUST_PULSES if mode == 'pulses'
+                               else VehicleControls.THRUST_CONTINUOUS)
+    assert _bits([msg.thrust, msg.elevator, msg.aileron, msg.rudder,
+                  getattr(msg, command)]) == _bits(u)
+    unused = 'pulse_frequency' if command == 'throttle' else 'throttle'
+    assert getattr(msg, unused) == 0.0 and msg.header.frame_id == 'base_link'
+    stamp, values = codec.values(data, 'controls')
+    assert stamp == t_ns and _bits(values) == _bits(u)
+    assert codec.names == ('thrust', 'elevator', 'aileron', 'rudder', command)
+    stamp, values = codec.values(serialize_message(msg), 'controls')
+    assert _bits(values) == _bits(u)
+    for decode in _typed_readers('aeroassist_msgs/msg/VehicleControls'):
+        assert decode(data).elevator == -0.05
+    bad = list(u)
+    bad[1] = math.nan
+    with pytest.raises(ValueError, match=r'controls: VehicleControls.elevator is nan'):
+        codec.values(codec.encode_controls(t_ns, bad), 'controls')
+    other = cv.vehicle_controls_codec('pulses' if mode == 'continuous' else 'continuous')
+    with pytest.raises(ValueError, match='thrust_mode'):
+        codec.values(other.encode_controls(t_ns, u), 'controls')
+
+
+def test_guidance_commands_codec_bytes_are_the_message():
+    from aeroassist_msgs.msg import GuidanceCommands
+    laws = ['speed', 'altitude', 'roll_rate_law']
+    codec = cv.guidance_commands_codec(laws)
+    commands = [0.3, -1e-3, 1.2, 2.5e4, 1e-4, -2e-4, 3e-4]
+    desired, flags = [7300.5, 75e3, -1e-5], [False, True, False, False, True, False]
+    t_ns = 3 * cv.NS_PER_S + 7
+    data = codec.encode(t_ns, commands, desired, 0.125, 4, 1e-11, flags)
+    msg = deserialize_message(data, GuidanceCommands)
+    expected = codec.message(commands, desired, 0.125, 4, 1e-11, flags)
+    expected.header.stamp = cv.time_from_nanoseconds(t_ns)
+    assert msg == expected
+    assert [getattr(msg, n) for n in cv.COMMAND_FIELDS] == commands
+    assert list(msg.desired_names) == laws and list(msg.desired) == desired
+    assert (msg.cost, msg.newton_iterations, msg.residual) == (0.125, 4, 1e-11)
+    assert [getattr(msg, n) for n in cv.SATURATION_FIELDS] == flags
+    from aeroassist_ros.ros.contract import SATURATION_LIMITS
+    assert cv.SATURATION_FIELDS == tuple(f'saturated_{n}' for n in SATURATION_LIMITS)
+    assert len(data) == codec.length
+    for decode in _typed_readers('aeroassist_msgs/msg/GuidanceCommands'):
+        back = decode(data)
+        assert list(back.desired_names) == laws and list(back.desired) == desired
+        assert back.saturated_thrust_max and not back.saturated_rudder
+    assert cv.guidance_commands_codec([]).encode(0, commands, [], 0.0, 0, 0.0, flags)
+
+
+def test_tf_codec_bytes_are_the_transform_and_its_stamp_is_found():
+    from aeroassist_ros.bags.definitions import stamp_offset
+    from tf2_msgs.msg import TFMessage
+    values = [6.4e6, -1.5e5, 2e5, 0.5, -0.5, 0.5, 0.5]
+    t_ns = 99 * cv.NS_PER_S + 123
+    data = cv.tf_codec().encode(t_ns, values)
+    msg = deserialize_message(data, TFMessage)
+    assert msg == cv.transform_message(values, 'earth', 'base_link', t_ns)
+    (transform,) = msg.transforms
+    assert (transform.header.frame_id, transform.child_frame_id) == ('earth', 'base_link')
+    assert stamp_offset('tf2_msgs/msg/TFMessage') == 8
+    assert stamp_offset('aeroassist_msgs/msg/VehicleState') == 4
+    assert cv.stamp_of_cdr(data, 8) == t_ns
+    assert cv.stamp_of_cdr(serialize_message(TFMessage()), 8) is None  # no transform
+
+
+def test_local_enu_at_latitude_0_longitude_0():
+    """ENU at (0, 0) on the sphere: east = +y_E, north = +z_E, up = +x_E; origin on the sphere."""
+    values = cv.local_enu_values([EARTH_RADIUS_M + 80e3, 0.0, 0.0], EARTH_RADIUS_M)
+    assert list(values[:3]) == [EARTH_RADIUS_M, 0.0, 0.0]
+    ecef_from_enu = cv.dcm_from_ros_quaternion(values[3:7])
+    np.testing.assert_allclose(ecef_from_enu, [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0],
+                                               [0.0, 1.0, 0.0]], atol=1e-15)
+    r = np.array([-3.1e6, 4.2e6, -4.4e6])
+    values = cv.local_enu_values(r, EARTH_RADIUS_M)
+    np.testing.assert_allclose(values[:3], r / np.linalg.norm(r) * EARTH_RADIUS_M, rtol=1e-15)
+    ecef_from_enu = cv.dcm_from_ros_quaternion(values[3:7])
+    np.testing.assert_allclose(ecef_from_enu[:, 2], r / np.linalg.norm(r), atol=1e-15)
+    assert abs(ecef_from_enu[2, 0]) < 1e-15 and ecef_from_enu[2, 1] > 0  # east level, north up
+    msg = cv.local_enu_transform(r, EARTH_RADIUS_M)
+    assert msg.transforms[0].child_frame_id == 'local_enu'

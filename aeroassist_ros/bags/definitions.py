@@ -8,8 +8,8 @@ rosbag2's ``LocalMessageDefinitionSource``: the type's ``.msg`` file followed by
 dependency's, depth first in sorted order, each introduced by a line of 80 ``=`` and ``MSG:
 <pkg>/<Type>``) and its RIHS01 hash (:func:`type_hash`, from ``share/<pkg>/msg/<Type>.json``).
 The files are found through the ament index (``AMENT_PREFIX_PATH``, read by
-``ament_index_python``); no message package is imported. :func:`leading_stamp` tells from the
-definition whether a serialized message starts with its stamp.
+``ament_index_python``); no message package is imported. :func:`stamp_offset` tells from the
+definition where a serialized message has the stamp that dates it.
 """
 
 from __future__ import annotations
@@ -18,8 +18,9 @@ import json
 from pathlib import Path
 import re
 
-__all__ = ['DEFINITION_SEPARATOR', 'float64_fields', 'leading_stamp', 'message_definition',
-           'split_type_name', 'type_hash']
+__all__ = ['DEFINITION_SEPARATOR', 'float64_fields', 'leading_stamp', 'message_constants',
+           'message_definition', 'message_fields', 'split_type_name', 'stamp_offset',
+           'type_hash']
 
 #: Separator rosbag2 puts before each dependency of a message definition.
 DEFINITION_SEPARATOR = '=' * 80 + '\n'
@@ -32,6 +33,7 @@ _IDL_INCLUDE = re.compile(r'(?:^|\n)#include\s+(?:"|<)([a-zA-Z0-9_/]+)\.idl(?:"|
 _ROS_NAME = r'[a-zA-Z][a-zA-Z0-9_]*'
 _TYPE_NAME = re.compile(rf'^({_ROS_NAME})/(?:({_ROS_NAME})/)?({_ROS_NAME})$')
 _MAX_DEFINITION_DEPTH = 50
+_STAMP_TYPES = frozenset({'std_msgs/Header', 'Header', 'builtin_interfaces/Time'})
 
 
 def split_type_name(type_name: str) -> tuple[str, str, str]:
@@ -139,34 +141,87 @@ def leading_stamp(type_name: str) -> bool:
     """
     Tell whether a type's first field is a ``std_msgs/Header`` or a ``builtin_interfaces/Time``.
 
-    Such messages (Clock, JointState, Odometry, NavSatFix, Path, DiagnosticArray ...) start,
-    after the CDR encapsulation header, with int32 seconds and uint32 nanoseconds.
+    Such messages (Clock, Odometry, NavSatFix, Path, DiagnosticArray, the aeroassist_msgs
+    messages ...) start, after the CDR encapsulation header, with int32 seconds and uint32
+    nanoseconds.
+    """
+    return stamp_offset(type_name) == 4
+
+
+def stamp_offset(type_name: str) -> int | None:
+    """
+    Offset in a serialized message of the stamp that dates it [bytes], or None if there is none.
+
+    4 (right after the CDR encapsulation header) for a type whose first field is a header or
+    a time; 8 for a type whose first field is an unbounded sequence of such messages (e.g.
+    ``tf2_msgs/TFMessage``: the first transform's stamp, after the sequence length; a message
+    with an empty sequence has none).
     """
     encoding, text = message_definition(type_name)
     if encoding != 'ros2msg':
-        return False
-    for raw in text.split(DEFINITION_SEPARATOR, 1)[0].splitlines():
+        return None
+    fields = message_fields(text)
+    if not fields:
+        return None
+    kind = fields[0][0]
+    if kind in _STAMP_TYPES:
+        return 4
+    if not kind.endswith('[]'):
+        return None
+    element = kind[:-2]
+    package = split_type_name(type_name)[0]
+    element = element if '/' in element else f'{package}/{element}'
+    prefix = DEFINITION_SEPARATOR + 'MSG: ' + element + '\n'
+    if prefix not in text:
+        return None
+    inner = message_fields(text.split(prefix, 1)[1])
+    return 8 if inner and inner[0][0] in _STAMP_TYPES else None
+
+
+def message_fields(definition: str) -> tuple[tuple[str, str], ...]:
+    """
+    ``(type, name)`` of the top-level fields of a ``ros2msg`` definition, in order.
+
+    ``definition`` is the full text rosbag2 stores (the type's own part comes before the first
+    separator); constants are left out, an array keeps its brackets in the type
+    (``float64[]``), a default value is dropped.
+    """
+    fields = []
+    for raw in definition.split(DEFINITION_SEPARATOR, 1)[0].splitlines():
+        line = raw.split('#', 1)[0]
+        words = line.split()
+        if len(words) >= 2 and '=' not in line:
+            fields.append((words[0], words[1]))
+    return tuple(fields)
+
+
+def message_constants(definition: str) -> dict[str, int | float | str]:
+    """Name -> value of the constants (``TYPE NAME=VALUE``) of a ``ros2msg`` definition."""
+    constants: dict[str, int | float | str] = {}
+    for raw in definition.split(DEFINITION_SEPARATOR, 1)[0].splitlines():
         line = raw.split('#', 1)[0].strip()
-        if not line:
+        if '=' not in line or len(line.split('=', 1)[0].split()) != 2:
             continue
-        if '=' in line:
-            continue  # a constant (TYPE NAME=VALUE)
-        return line.split()[0] in ('std_msgs/Header', 'Header', 'builtin_interfaces/Time')
-    return False
+        declaration, value = line.split('=', 1)
+        kind, name = declaration.split()
+        text = value.strip()
+        if kind.startswith(('int', 'uint', 'byte', 'char')):
+            constants[name] = int(text, 0)
+        elif kind.startswith('float'):
+            constants[name] = float(text)
+        elif kind == 'bool':
+            constants[name] = text.lower() in ('true', '1')
+        else:
+            constants[name] = text.strip('"\'')
+    return constants
 
 
 def float64_fields(definition: str) -> tuple[str, ...]:
     """
     Names of the top-level scalar ``float64`` fields of a ``ros2msg`` definition, in order.
 
-    ``definition`` is the full text rosbag2 stores (the type's own part comes before the first
-    separator); constants, arrays and fields of other types are left out. A bag's typed vector
-    messages (e.g. ``aeroassist_msgs/msg/FlightOutputs``) are read by these names without the
-    message package.
+    ``definition`` is the full text rosbag2 stores (see :func:`message_fields`); constants,
+    arrays and fields of other types are left out. A bag's typed vector messages (e.g.
+    ``aeroassist_msgs/msg/FlightOutputs``) are read by these names without the message package.
     """
-    names = []
-    for raw in definition.split(DEFINITION_SEPARATOR, 1)[0].splitlines():
-        words = raw.split('#', 1)[0].split()
-        if len(words) >= 2 and words[0] == 'float64' and '=' not in raw.split('#', 1)[0]:
-            names.append(words[1])
-    return tuple(names)
+    return tuple(name for kind, name in message_fields(definition) if kind == 'float64')

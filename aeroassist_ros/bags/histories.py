@@ -11,7 +11,9 @@ the same way for both. Mapping from the topics of the graph (docs/ros.md):
     and followed by the next state (k = 0 .. n-1).
 ``state/x``, ``final_state``, ``final_time``
     The 14 rigid-body states of ``state/vector`` at those steps; the state that follows the
-    last of them (for a finished run the state at the end, t_n) and its time.
+    last of them (for a finished run the state at the end, t_n) and its time. An
+    ``aeroassist_msgs/msg/VehicleState`` (its first 14 float64 fields, in the core's order)
+    or, in bags recorded before the interface package, a ``sensor_msgs/msg/JointState``.
 ``state/<name>``, ``derived/heat_rate``, ``derived/wall_temperature``
     ``state/flight`` at the same stamps: an ``aeroassist_msgs/msg/FlightOutputs`` (its float64
     fields by name, read from the definition stored in the bag; the run-constant limits
@@ -19,9 +21,13 @@ the same way for both. Mapping from the topics of the graph (docs/ros.md):
     before the interface package, a ``sensor_msgs/msg/JointState`` (``name`` and ``position``).
 ``control/<name>``
     ``controls``: ``thrust``, ``elevator``, ``aileron``, ``rudder`` and ``throttle`` or
-    ``pulse_frequency``.
+    ``pulse_frequency`` (an ``aeroassist_msgs/msg/VehicleControls``: the one its
+    ``thrust_mode`` uses, the constants read from the stored definition; or a JointState).
 ``command/<name>``, ``desired/<output>``, ``derived/cost``, ``derived/newton_iterations``
-    ``guidance/commands`` (``command/*``, ``desired/*``, ``cost``, ``newton_iterations``).
+    ``guidance/commands``: an ``aeroassist_msgs/msg/GuidanceCommands`` (its float64 commands
+    as ``command/<field>``, ``desired[i]`` as ``desired/<desired_names[i]>``, ``cost``,
+    ``newton_iterations``; the ``saturated_<limit>`` flags counted) or a JointState (names
+    ``command/*``, ``desired/*``, ``cost``, ``newton_iterations``, ``saturated/*``).
 ``achieved/<output>``
     ``state/<output>`` for each desired output (the roll-rate law: ``state/roll_rate``).
 
@@ -37,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-from .definitions import float64_fields
+from .definitions import float64_fields, message_constants, message_fields
 from .reader import BagReader
 from .status import NodeStatus, statuses_of_diagnostic_array
 from ..core.dynamics.rigid_body import RIGID_BODY_STATES
@@ -72,6 +78,10 @@ class GraphBag:
 
 #: Fields of typed vector messages that are run constants, not histories.
 _CONSTANT_FIELDS = frozenset({'heat_rate_limit', 'wall_temperature_limit'})
+#: ``GuidanceCommands`` float64 fields that are not commands: name -> history name.
+_COMMAND_FIGURES = {'cost': 'cost', 'residual': 'residual'}
+#: Prefix of the limit flags of ``GuidanceCommands``.
+_SATURATED = 'saturated_'
 
 
 class _Vectors:
@@ -89,10 +99,26 @@ class _Vectors:
         self.stamps: list[int] = []
         self.rows: list[Any] = []
         self.fields: tuple[str, ...] = ()
+        #: The stored definition of the topic's type ('' if none).
+        self.definition = ''
+        self._mode: int | None = None
+        self._laws: list[str] = []
+        self._commands: list[str] = []
+        self._flags: list[str] = []
+
+    def typed(self, definition: str) -> None:
+        """Read typed messages by the fields of ``definition`` (the schema stored in the bag)."""
+        self.definition = definition
+        self.fields = float64_fields(definition)
 
     def add(self, msg: Any) -> None:
         if not hasattr(msg, 'name') and self.fields:
-            self._add_typed(msg)
+            if hasattr(msg, 'desired_names'):
+                self._add_commands(msg)
+            elif hasattr(msg, 'thrust_mode'):
+                self._add_controls(msg)
+            else:
+                self._add_typed(msg)
             return
         names = list(msg.name)
         if self.names is None:
@@ -108,6 +134,37 @@ class _Vectors:
             self.names = [name for name in self.fields if name not in _CONSTANT_FIELDS]
         self.stamps.append(int(msg.header.stamp.sec) * _NS_PER_S + int(msg.header.stamp.nanosec))
         self.rows.append([getattr(msg, name) for name in self.names])
+
+    def _add_controls(self, msg: Any) -> None:
+        """``VehicleControls``: the float64 fields but the thrust command its mode leaves out."""
+        if self.names is None:
+            pulses = message_constants(self.definition).get('THRUST_PULSES')
+            unused = 'throttle' if msg.thrust_mode == pulses else 'pulse_frequency'
+            self.names = [name for name in self.fields if name != unused]
+            self._mode = msg.thrust_mode
+        elif msg.thrust_mode != self._mode:
+            raise ValueError(f'{self.topic}: thrust_mode changed during the run: {self._mode} '
+                             f'then {msg.thrust_mode}')
+        self._add_typed(msg)
+
+    def _add_commands(self, msg: Any) -> None:
+        """``GuidanceCommands``: commands, desired values by law name, figures, limit flags."""
+        laws = list(msg.desired_names)
+        if self.names is None:
+            self._laws = laws
+            self._commands = [name for name in self.fields if name not in _COMMAND_FIGURES]
+            self._flags = [name for kind, name in message_fields(self.definition)
+                           if kind == 'bool' and name.startswith(_SATURATED)]
+            self.names = ([f'command/{name}' for name in self._commands]
+                          + [f'desired/{law}' for law in laws] + ['cost', 'newton_iterations']
+                          + [f'saturated/{name[len(_SATURATED):]}' for name in self._flags])
+        elif laws != self._laws:
+            raise ValueError(f'{self.topic}: the laws changed during the run: {self._laws} '
+                             f'then {laws}')
+        self.stamps.append(int(msg.header.stamp.sec) * _NS_PER_S + int(msg.header.stamp.nanosec))
+        self.rows.append([*(getattr(msg, name) for name in self._commands), *msg.desired,
+                          msg.cost, float(msg.newton_iterations),
+                          *(float(bool(getattr(msg, name))) for name in self._flags)])
 
     def by_stamp(self) -> dict[int, int]:
         return {stamp: i for i, stamp in enumerate(self.stamps)}
@@ -159,7 +216,7 @@ def read_graph_bag(bag: str | os.PathLike[str], namespace: str = '') -> GraphBag
         wanted = [t for t in topics.values() if t in counts]
         for name, full in topics.items():
             if name in vectors and full in counts:
-                vectors[name].fields = float64_fields(reader.topics[full].definition)
+                vectors[name].typed(reader.topics[full].definition)
         by_topic = {full: name for name, full in topics.items()}
         for message in reader.messages(wanted):
             name = by_topic[message.topic]
@@ -172,7 +229,8 @@ def read_graph_bag(bag: str | os.PathLike[str], namespace: str = '') -> GraphBag
     state = vectors['state/vector']
     if state.names is None:
         raise ValueError(f'{bag}: no {topics["state/vector"]} message: not a graph run')
-    if state.names[:14] != list(RIGID_BODY_STATES):
+    if (state.names[:14] != list(RIGID_BODY_STATES) if not state.fields
+            else len(state.names) < len(RIGID_BODY_STATES)):
         raise ValueError(f'{topics["state/vector"]}: unexpected names {state.names}')
     order = sorted(range(len(state.stamps)), key=state.stamps.__getitem__)
     stamps = [state.stamps[i] for i in order]

@@ -5,9 +5,10 @@ The wire contract of the node graph: node names, topics, types, QoS and vector l
 
 One table (:data:`TOPICS`) says which node publishes what, with which type and QoS; the nodes,
 the graph runner, the launch file's recorder arguments, the bag analysis and the documentation
-all read it from here. Topic names are relative except ``/clock``: a graph in a namespace
-gets ``__ns`` and ``/clock`` remapped into it (:func:`aeroassist_ros.ros.graph.run.
-namespace_arguments`). Everything is SI and radians (REP-103); frames are named in :mod:`.convert`.
+all read it from here. Topic names are relative except ``/clock``, ``/tf`` and ``/tf_static``:
+a graph in a namespace gets ``__ns`` and these three remapped into it
+(:func:`aeroassist_ros.ros.graph.run.namespace_arguments`). Everything is SI and radians
+(REP-103); frames are named in :mod:`.convert`.
 
 QoS
     ``stream``: reliable, volatile, keep-all. Every per-step topic uses it, so a reader that
@@ -18,7 +19,8 @@ QoS
     time subscribe to it best effort, which matches.
     ``view``: the per-step topics offered to outside observers (:data:`VIEWS`): reliable,
     volatile, keep-last :data:`VIEW_DEPTH`, so a slow or stalled subscriber (RViz, ``ros2 topic
-    echo``, a bridge) loses its oldest samples instead of holding the run back. Each is also
+    echo``, a bridge) loses its oldest samples instead of holding the run back (for ``/tf``
+    also tf2's own QoS). Each is also
     published, with the stream QoS, on its recording copy ``_record/<name>`` (a hidden topic,
     :func:`recording_copy`), which the recorder reads and records under the view's name: the
     bag still holds every message. The lockstep topics (``state/vector``, ``controls``,
@@ -59,12 +61,13 @@ class Topic(NamedTuple):
 TOPICS: dict[str, Topic] = {t.name: t for t in (
     Topic('/clock', 'rosgraph_msgs/msg/Clock', 'stream', 'dynamics',
           'sim time t_k, once per step, right after the state'),
-    Topic('state/vector', 'sensor_msgs/msg/JointState', 'stream', 'dynamics',
-          'lockstep request: the 14 rigid-body states (r_BE_E m, v_BE_E m/s, q_BE, '
-          'omega_BI_B rad/s, mass kg), impulse_excess N s and step k; stamp t_k'),
-    Topic('controls', 'sensor_msgs/msg/JointState', 'stream', 'inverse_simulation',
+    Topic('state/vector', 'aeroassist_msgs/msg/VehicleState', 'stream', 'dynamics',
+          'lockstep request: the 14 rigid-body states (r_be_e m ECEF, v_be_e m/s ECEF axes, '
+          'q_be ECEF -> body FRD, omega_bi_b rad/s body FRD, mass kg), impulse_excess N s and '
+          'step k (uint64); stamp t_k'),
+    Topic('controls', 'aeroassist_msgs/msg/VehicleControls', 'stream', 'inverse_simulation',
           'lockstep reply: thrust N (mean over the step), elevator, aileron, rudder rad, '
-          'throttle 1 or pulse_frequency Hz, held over [t_k, t_k+1); stamp t_k'),
+          'throttle 1 or pulse_frequency Hz (thrust_mode), held over [t_k, t_k+1); stamp t_k'),
     Topic('state/odometry', 'nav_msgs/msg/Odometry', 'view', 'dynamics',
           'pose of base_link (body FLU) in earth (ECEF), Earth-relative twist in base_link'),
     Topic('state/navsat', 'sensor_msgs/msg/NavSatFix', 'view', 'dynamics',
@@ -76,10 +79,17 @@ TOPICS: dict[str, Topic] = {t.name: t for t in (
           'trajectory_planner', 'desired laws sampled: values, rates, time_from_start'),
     Topic('guidance/path', 'nav_msgs/msg/Path', 'latched', 'trajectory_planner',
           'planned c.g. path in earth (ECEF), optimal scenarios'),
-    Topic('guidance/commands', 'sensor_msgs/msg/JointState', 'view', 'inverse_simulation',
-          'c.g.-level commands, desired outputs, Newton figures and saturation flags; stamp t_k'),
-    Topic('initial_state', 'sensor_msgs/msg/JointState', 'latched', 'inverse_simulation',
-          'the trimmed initial state (names of state/vector); stamp 0'),
+    Topic('guidance/commands', 'aeroassist_msgs/msg/GuidanceCommands', 'view',
+          'inverse_simulation', 'c.g.-level commands, desired outputs by name, Newton figures '
+          'and saturation flags; stamp t_k'),
+    Topic('initial_state', 'aeroassist_msgs/msg/VehicleState', 'latched', 'inverse_simulation',
+          'the trimmed initial state (as state/vector, step 0); stamp 0'),
+    Topic('/tf', 'tf2_msgs/msg/TFMessage', 'view', 'dynamics',
+          'earth (ECEF) -> base_link (body FLU at the c.g.): translation r_be_e m, rotation '
+          'FLU -> ECEF; one transform per step, stamp t_k'),
+    Topic('/tf_static', 'tf2_msgs/msg/TFMessage', 'latched', 'dynamics',
+          'earth (ECEF) -> local_enu (East-North-Up at the initial sub-vehicle point on the '
+          'spherical Earth); once, stamp 0'),
     Topic('status', 'diagnostic_msgs/msg/DiagnosticArray', 'stream', 'every node',
           'one DiagnosticStatus per message, named after the node: level, message, values'),
 )}
@@ -90,8 +100,9 @@ TOPICS: dict[str, Topic] = {t.name: t for t in (
 DIAGNOSTICS = Topic('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'diagnostics',
                     'every node', 'the status of status, for diagnostic tools (REP-107)')
 
-#: Names of ``state/vector`` (and ``initial_state``): the rigid-body states, the pulse train's
-#: impulse beyond the mean thrust [N s] and the step index k.
+#: Names of the 16 values of ``state/vector`` (and ``initial_state``): the rigid-body states,
+#: the pulse train's impulse beyond the mean thrust [N s] and the step index k (the fields of
+#: ``aeroassist_msgs/VehicleState`` in this order; the names of the JointState of old bags).
 STATE_VECTOR_NAMES = (*RIGID_BODY_STATES, 'impulse_excess', 'step')
 #: Names ``state/flight`` adds to the rigid-body model's outputs.
 FLIGHT_EXTRA_NAMES = HEATING_OUTPUTS
@@ -173,8 +184,12 @@ RECORDING_COPY = '_record'
 
 
 def recording_copy(name: str) -> str:
-    """Return the relative name of the recording copy of view ``name`` (``_record/<name>``)."""
-    return f'{RECORDING_COPY}/{name}'
+    """
+    Return the relative name of the recording copy of view ``name`` (``_record/<name>``).
+
+    An absolute view (``/tf``) has its copy in the node's namespace too (``_record/tf``).
+    """
+    return f'{RECORDING_COPY}/{name.lstrip("/")}'
 
 
 def view_qos() -> QoSProfile:

@@ -14,8 +14,14 @@ behind it hold one kind each:
   nanoseconds, ``rosgraph_msgs/Clock``;
 - :mod:`.frames` -- body FRD <-> FLU, local NED <-> ENU, ROS orientations ``(x, y, z, w)`` built
   on the core's quaternion of a direction-cosine matrix;
-- :mod:`.vectors` -- named vectors (controls, flight state) <-> ``sensor_msgs/JointState``;
+- :mod:`.vectors` -- named vectors <-> ``sensor_msgs/JointState`` (the demo's lockstep, and
+  the graph's topics in bags recorded before the interface package);
+- :mod:`.vehicle` -- the lockstep's state (x, impulse excess, step) <->
+  ``aeroassist_msgs/VehicleState`` and controls <-> ``aeroassist_msgs/VehicleControls``;
+- :mod:`.commands` -- the inverse simulation's commands -> ``aeroassist_msgs/GuidanceCommands``;
 - :mod:`.flight` -- the core's flight vector -> ``aeroassist_msgs/FlightOutputs``;
+- :mod:`.transforms` -- ``/tf`` (``earth`` -> ``base_link``) and ``/tf_static`` (``earth`` ->
+  ``local_enu``) as ``tf2_msgs/TFMessage``;
 - :mod:`.profiles` -- sampled profiles <-> ``trajectory_msgs/JointTrajectory``;
 - :mod:`.state` -- vehicle state -> ``nav_msgs/Odometry`` (and back), planned positions ->
   ``nav_msgs/Path`` of ECEF poses;
@@ -31,6 +37,8 @@ Message layouts: DESIGN.md section 2, "Messages".
 
 from .checks import check_rotation, finite_array, finite_scalar, finite_vector3
 from .codec import clock_codec, FixedLayoutCodec, joint_state_codec, JointStateCodec, stamp_of_cdr
+from .commands import (COMMAND_FIELDS, guidance_commands_codec, GuidanceCommandsCodec,
+                       SATURATION_FIELDS)
 from .flight import (FLIGHT_LIMIT_FIELDS, FLIGHT_OUTPUT_FIELDS, flight_outputs_codec,
                      FlightOutputsCodec)
 from .frames import (BODY_FRAME, dcm_from_ros_quaternion, EARTH_FRAME, ENU_FROM_NED,
@@ -49,8 +57,13 @@ from .state import (odometry_codec, odometry_from_state, ODOMETRY_VALUES, odomet
                     state_from_odometry, VehicleState)
 from .status import (diagnostic_array_from_status, NodeStatus, status_from_diagnostic_array,
                      STATUS_LEVELS)
+from .transforms import (LOCAL_ENU_FRAME, local_enu_transform, local_enu_values,
+                         tf_codec, TRANSFORM_VALUES, transform_message)
 from .vectors import (joint_state_from_named, named_from_joint_state, NamedVector,
                       vector_from_joint_state)
+from .vehicle import (THRUST_MODES, VEHICLE_CONTROLS_FIELDS, VEHICLE_STATE_FIELDS,
+                      values_of_vehicle_state, vehicle_controls_codec, vehicle_state_codec,
+                      vehicle_state_message, VehicleControlsCodec, VehicleStateCodec)
 
 __all__ = [
     'NS_PER_S', 'EARTH_FRAME', 'BODY_FRAME', 'FLU_FROM_FRD', 'ENU_FROM_NED',
@@ -71,4 +84,10 @@ __all__ = [
     'path_from_positions', 'positions_from_path',
     'STATUS_LEVELS', 'NodeStatus', 'diagnostic_array_from_status', 'status_from_diagnostic_array',
     'check_rotation', 'finite_array', 'finite_scalar', 'finite_vector3',
+    'VEHICLE_STATE_FIELDS', 'VEHICLE_CONTROLS_FIELDS', 'THRUST_MODES', 'VehicleStateCodec',
+    'vehicle_state_codec', 'vehicle_state_message', 'values_of_vehicle_state',
+    'VehicleControlsCodec', 'vehicle_controls_codec',
+    'COMMAND_FIELDS', 'SATURATION_FIELDS', 'GuidanceCommandsCodec', 'guidance_commands_codec',
+    'LOCAL_ENU_FRAME', 'TRANSFORM_VALUES', 'tf_codec', 'transform_message', 'local_enu_values',
+    'local_enu_transform',
 ]

@@ -28,7 +28,7 @@ from .vectors import vector_from_joint_state
 from ...bags.definitions import message_definition
 
 __all__ = ['stamp_of_cdr', 'FixedLayoutCodec', 'JointStateCodec', 'joint_state_codec',
-           'clock_codec']
+           'clock_codec', 'serialize_plain_cdr', 'STAMP_SENTINEL']
 
 _STAMP_LE, _STAMP_BE = struct.Struct('<iI'), struct.Struct('>iI')
 #: CDR encapsulation headers (OMG DDS-XTypes 7.6.3.1.2): plain CDR, little / big endian, with
@@ -36,106 +36,143 @@ _STAMP_LE, _STAMP_BE = struct.Struct('<iI'), struct.Struct('>iI')
 _CDR_LE, _CDR_BE = b'\x00\x01\x00\x00', b'\x00\x00\x00\x00'
 #: Sentinel stamp used to locate the stamp in a prototype's serialization.
 _SENTINEL_SEC, _SENTINEL_NSEC = 0x5A3C1E2D, 0x2B3C4D5E
+#: ``(sec, nanosec)`` of the sentinel stamp (for the codecs of other layouts).
+STAMP_SENTINEL = (_SENTINEL_SEC, _SENTINEL_NSEC)
 
 
-def stamp_of_cdr(data: bytes) -> int | None:
+def stamp_of_cdr(data: bytes, offset: int = 4) -> int | None:
     """
-    Integer nanoseconds of the leading ``builtin_interfaces/Time`` of a serialized message.
+    Integer nanoseconds of the ``builtin_interfaces/Time`` at ``offset`` of a serialized message.
 
     Every stamped message (first field ``std_msgs/Header``) and ``rosgraph_msgs/Clock`` begin
-    with the stamp, right after the 4-byte encapsulation header: int32 seconds, uint32
-    nanoseconds. The header's first two bytes say the representation; the last two are
-    options (end padding), which do not move the stamp. Returns None for data that is not
-    plain CDR or too short.
+    with the stamp, right after the 4-byte encapsulation header (``offset`` 4): int32
+    seconds, uint32 nanoseconds. ``offset`` 8 reads the stamp of the first element of a
+    leading sequence of stamped messages (``tf2_msgs/TFMessage``; None when the sequence is
+    empty), :func:`aeroassist_ros.bags.definitions.stamp_offset`. The header's first two bytes
+    say the representation; the last two are options (end padding), which do not move the
+    stamp. Returns None for data that is not plain CDR or too short.
     """
-    if len(data) < 12:
+    if len(data) < offset + 8:
         return None
     representation = data[:2]
     if representation == _CDR_LE[:2]:
-        sec, nanosec = _STAMP_LE.unpack_from(data, 4)
+        layout, endian = _STAMP_LE, '<'
     elif representation == _CDR_BE[:2]:
-        sec, nanosec = _STAMP_BE.unpack_from(data, 4)
+        layout, endian = _STAMP_BE, '>'
     else:
         return None
+    if offset != 4 and struct.unpack_from(f'{endian}I', data, 4)[0] == 0:
+        return None  # an empty sequence: no stamp
+    sec, nanosec = layout.unpack_from(data, offset)
     return sec * NS_PER_S + nanosec
 
 
 class FixedLayoutCodec:
     """
-    Serializer of a message whose CDR bytes are fixed but for a stamp and a block of doubles.
+    Serializer of a message whose CDR bytes are fixed but for a stamp and a block of numbers.
 
-    The per-step messages of the graph (``/clock``, the state vector, its views, the controls)
-    keep their names and frame ids for a whole run; only the stamp and some float64 fields
-    change. This codec serializes a prototype once with the middleware's own serializer
-    (``rclpy.serialization``, i.e. exactly the bytes rclpy would publish), finds the stamp and
-    the value block in it, and then encodes a message by joining the constant parts with the
-    packed stamp and values (a few microseconds, against tens for building the message object
-    and letting rclpy convert it); it decodes by checking the constant parts and reading the
-    values in place. Publishers take the bytes (``Publisher.publish`` of serialized data) and
-    ``raw=True`` subscriptions give them.
+    The per-step messages of the graph (``/clock``, the state vector, its views, the controls,
+    ``/tf``) keep their names and frame ids for a whole run; only the stamp and some numeric
+    fields change. This codec serializes a prototype once (the bytes rclpy would publish, with
+    zero padding), finds the stamp and the value block in it, and then encodes a message by
+    joining the constant parts with the packed stamp and values (a few microseconds, against
+    tens for building the message object and letting rclpy convert it); it decodes by checking
+    the constant parts and reading the values in place. Publishers take the bytes
+    (``Publisher.publish`` of serialized data) and ``raw=True`` subscriptions give them.
 
     Parameters
     ----------
     build
-        ``build(values)`` -> the message with the float64 fields set to ``values`` (in the
-        order they are serialized, contiguous), every other field at its run-constant value.
+        ``build(values)`` -> the message with its numeric fields set to ``values`` (in the
+        order they are serialized, contiguous), every other field at its run-constant value;
+        the last ``integers`` values are whole numbers, for uint64 fields.
     size
-        Number of values.
+        Number of float64 values.
+    integers
+        Number of uint64 fields right after the float64 ones (e.g. the step index k of
+        ``aeroassist_msgs/VehicleState``), given and returned as floats (exact below 2^53).
 
     Raises
     ------
     ValueError
-        If the values are not one contiguous block of the serialization.
+        If the values are not one contiguous block of the serialization, or the stamp (the
+        first ``builtin_interfaces/Time`` of the message) is not found once.
 
     """
 
-    def __init__(self, build: Any, size: int) -> None:
+    def __init__(self, build: Any, size: int, integers: int = 0) -> None:
         self.size = int(size)
+        self.integers = int(integers)
         sentinel = 1.0 + np.arange(self.size, dtype='<f8') * 2.0**-20 + math.pi * 1e-3
-        prototype = build(sentinel)
+        whole = (0x3A5C7E9B1D00 + np.arange(self.integers, dtype='<u8') * 0x10001)
+        prototype = build(np.concatenate([sentinel, whole.astype(float)]))
         self.msg_type = type(prototype)
         stamp = _stamp_field(prototype)
         stamp.sec, stamp.nanosec = _SENTINEL_SEC, _SENTINEL_NSEC
-        data = _serialize_plain_cdr(prototype)
+        data = serialize_plain_cdr(prototype)
         stamp_bytes = _STAMP_LE.pack(_SENTINEL_SEC, _SENTINEL_NSEC)
-        block = sentinel.tobytes()
+        block = sentinel.tobytes() + whole.tobytes()
+        count = self.size + self.integers
         s_at = data.find(stamp_bytes)
-        v_at = data.find(block) if self.size else len(data)
-        if s_at != 4 or data.count(stamp_bytes) != 1 or v_at < 12 or (
-                self.size and data.count(block) != 1):
-            raise ValueError(f'{self.msg_type.__name__}: the {self.size} values are not one '
-                             'contiguous float64 block after the stamp')
+        v_at = data.find(block) if count else len(data)
+        if s_at < 4 or data.count(stamp_bytes) != 1 or v_at < s_at + 8 or (
+                count and data.count(block) != 1):
+            raise ValueError(f'{self.msg_type.__name__}: the {count} values are not one '
+                             'contiguous float64 block after the stamp'
+                             + (' (then uint64)' if self.integers else ''))
         self.length = len(data)
-        self._head = data[:4]
-        self._middle = data[12:v_at]
-        self._tail = data[v_at + 8 * self.size:]
+        #: Offset of the stamp in the serialized message [bytes] (4: a leading stamp).
+        self.stamp_at = s_at
+        self._head = data[:s_at]
+        self._middle = data[s_at + 8:v_at]
+        self._tail = data[v_at + 8 * count:]
         self._values_at = v_at
+        self._integers_at = v_at + 8 * self.size
 
     def encode(self, t_ns: int, values: Any) -> bytes:
-        """Serialize the message stamped ``t_ns`` [ns] with ``values`` (``size`` floats)."""
+        """
+        Serialize the message stamped ``t_ns`` [ns] with ``values``.
+
+        ``values``: ``size`` floats, then the ``integers`` whole numbers (non-negative).
+        """
         block = np.asarray(values, dtype='<f8')
-        if block.shape != (self.size,):
+        if block.shape != (self.size + self.integers,):
             raise ValueError(f'{self.msg_type.__name__}: {block.shape} values for a block of '
-                             f'{self.size}')
+                             f'{self.size + self.integers}')
         sec, nanosec = split_nanoseconds(t_ns, 'stamp')
+        if not self.integers:
+            return b''.join((self._head, _STAMP_LE.pack(sec, nanosec), self._middle,
+                             block.tobytes(), self._tail))
+        whole = block[self.size:]
+        counts = whole.astype('<u8')
+        if not np.array_equal(counts, whole):
+            raise ValueError(f'{self.msg_type.__name__}: {whole.tolist()} are not whole '
+                             'non-negative numbers (uint64 fields)')
         return b''.join((self._head, _STAMP_LE.pack(sec, nanosec), self._middle,
-                         block.tobytes(), self._tail))
+                         block[:self.size].tobytes(), counts.tobytes(), self._tail))
 
     def decode(self, data: bytes) -> tuple[int, np.ndarray] | None:
         """
         ``(stamp [ns], values)`` of serialized ``data``, or None if its layout differs.
 
         None means the constant fields differ (other names, frame ids, a velocity array, a
-        big-endian peer ...): the caller deserializes it the general way
-        (:meth:`message`) and checks it there.
+        big-endian peer, an integer of 2^53 or more ...): the caller deserializes it the
+        general way (:meth:`message`) and checks it there.
         """
-        if (len(data) != self.length or data[:4] != self._head
-                or data[12:self._values_at] != self._middle
-                or data[self._values_at + 8 * self.size:] != self._tail):
+        at = self._values_at
+        end = at + 8 * (self.size + self.integers)
+        s_at = self.stamp_at
+        if (len(data) != self.length or data[:s_at] != self._head
+                or data[s_at + 8:at] != self._middle or data[end:] != self._tail):
             return None
-        sec, nanosec = _STAMP_LE.unpack_from(data, 4)
-        values = np.frombuffer(data, dtype='<f8', count=self.size, offset=self._values_at)
-        return sec * NS_PER_S + nanosec, values.astype(float)
+        sec, nanosec = _STAMP_LE.unpack_from(data, s_at)
+        values = np.frombuffer(data, dtype='<f8', count=self.size, offset=at)
+        if not self.integers:
+            return sec * NS_PER_S + nanosec, values.astype(float)
+        counts = np.frombuffer(data, dtype='<u8', count=self.integers, offset=self._integers_at)
+        if np.any(counts >= 2**53):
+            return None
+        return sec * NS_PER_S + nanosec, np.concatenate([values, counts.astype(float)])
 
     def message(self, data: bytes) -> Any:
         """Deserialize ``data`` (any layout) into the message object, by the middleware."""
@@ -143,7 +180,7 @@ class FixedLayoutCodec:
         return deserialize_message(data, self.msg_type)
 
 
-def _serialize_plain_cdr(msg: Any) -> bytes:
+def serialize_plain_cdr(msg: Any) -> bytes:
     """
     Little-endian plain CDR of a message object, exact length, zero padding.
 
@@ -174,8 +211,11 @@ def _plain(value: Any) -> Any:
 
 
 def _stamp_field(msg: Any) -> Time:
+    """The first ``builtin_interfaces/Time`` of a message (Clock, a header, /tf's first)."""
     if isinstance(msg, Clock):
         return msg.clock
+    if hasattr(msg, 'transforms'):  # tf2_msgs/TFMessage
+        return msg.transforms[0].header.stamp
     return msg.header.stamp
 
 

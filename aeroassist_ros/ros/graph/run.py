@@ -152,10 +152,17 @@ def normalize_namespace(namespace: str | None) -> str:
 
 
 def namespace_arguments(namespace: str) -> list[str]:
-    """``--ros-args`` items that put a node in ``namespace``, ``/clock`` included ([] for '')."""
+    """
+    ``--ros-args`` items that put a node in ``namespace`` ([] for '').
+
+    ``/clock``, ``/tf`` and ``/tf_static`` included: two graphs side by side each have their
+    own sim time and their own ``earth`` -> ``base_link``.
+    """
     if not namespace:
         return []
-    return ['-r', f'__ns:={namespace}', '-r', f'/clock:={namespace}/clock']
+    return ['-r', f'__ns:={namespace}',
+            *[item for topic in ('clock', 'tf', 'tf_static')
+              for item in ('-r', f'/{topic}:={namespace}/{topic}')]]
 
 
 def _executable(node: str) -> tuple[str, ...]:

@@ -19,7 +19,7 @@ section 2 as its :class:`~aeroassist_ros.ros.lockstep.LockstepServer`. For each 
 2. while the inverse simulation computes, publish the other views of x_k: ``state/flight``
    (every model output, heat rate, wall temperature:
    :class:`~aeroassist_ros.core.dynamics.outputs.FlightOutputs`), ``state/odometry``,
-   ``state/navsat``;
+   ``state/navsat`` and ``/tf`` (``earth`` -> ``base_link``);
 3. wait for ``controls`` stamped t_k (a missing reply ends the run after
    ``lockstep.reply_timeout_s`` with an error naming the inverse simulation), then integrate
    to t_(k+1) = (k + 1) dt.
@@ -29,9 +29,13 @@ The state at t_n (the end of the run) is published and gets no reply. Pacing: wi
 Progress is logged every ``progress_period_s`` of wall time. The run's steps are the methods of
 :class:`DynamicsRun`.
 
+Before the first step it publishes ``/tf_static`` once (``earth`` -> ``local_enu``, the ENU
+frame at the initial state's sub-vehicle point: :mod:`aeroassist_ros.ros.convert.transforms`).
+
 Topics (see :mod:`.contract`):
 subscribes ``initial_state`` (latched), ``controls``; publishes ``/clock``,
-``state/vector``, ``state/flight``, ``state/odometry``, ``state/navsat``, ``status``.
+``state/vector``, ``state/flight``, ``state/odometry``, ``state/navsat``, ``/tf``,
+``/tf_static``, ``status``.
 ROS parameters: ``scenario``, ``overrides`` and the scenario's values (see
 :func:`~aeroassist_ros.ros.runtime.declare_scenario`), and :class:`DynamicsNodeConfig`;
 ``lockstep.real_time_factor``, ``lockstep.reply_timeout_s``, ``progress_period_s`` and
@@ -49,7 +53,7 @@ from typing import Any
 import numpy as np
 
 from .. import convert
-from ..contract import control_names, STATE_VECTOR_NAMES
+from ..contract import STATE_VECTOR_NAMES
 from ..lockstep import LockstepServer, LockstepTimeout
 from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main, stop_exit_code
 from ..problem import graph_problem, GraphProblem
@@ -63,7 +67,7 @@ __all__ = ['DynamicsNodeConfig', 'DynamicsRun', 'StateViews', 'main']
 
 NAME = 'dynamics'
 #: The views of a state published beside ``state/vector``, in order.
-VIEW_TOPICS = ('state/flight', 'state/odometry', 'state/navsat')
+VIEW_TOPICS = ('state/flight', 'state/odometry', 'state/navsat', '/tf')
 
 
 @dataclasses.dataclass(frozen=True)
@@ -88,12 +92,15 @@ DYNAMIC = ('lockstep.real_time_factor', 'lockstep.reply_timeout_s', 'progress_pe
 
 class StateViews:
     """
-    The views of a state published beside ``state/vector``: flight vector, odometry, NavSatFix.
+    The views of a state beside ``state/vector``: flight vector, odometry, NavSatFix, ``/tf``.
 
     Serialized by fixed-layout codecs (:class:`~aeroassist_ros.ros.convert.FixedLayoutCodec`):
     the bytes are those rclpy would publish for the messages of
-    :func:`~aeroassist_ros.ros.convert.odometry_from_state` and
-    :func:`~aeroassist_ros.ros.convert.navsat_from_position` (a test decodes and compares them).
+    :func:`~aeroassist_ros.ros.convert.odometry_from_state`,
+    :func:`~aeroassist_ros.ros.convert.navsat_from_position` and
+    :func:`~aeroassist_ros.ros.convert.transform_message` (a test decodes and compares them).
+    The ``/tf`` transform ``earth`` -> ``base_link`` is the odometry's pose: the position
+    r_BE_E as integrated, the orientation of body FLU in ECEF.
 
     Parameters
     ----------
@@ -115,17 +122,23 @@ class StateViews:
                                                     heating.wall_temperature_limit_K)
         self._odometry = convert.odometry_codec()
         self._navsat = convert.navsat_codec()
+        self._tf = convert.tf_codec()
 
-    def messages(self, x: np.ndarray, t_ns: int) -> tuple[bytes, bytes, bytes]:
-        """Serialize (state/flight, state/odometry, state/navsat) of state ``x``, stamped t_ns."""
+    def messages(self, x: np.ndarray, t_ns: int) -> tuple[bytes, bytes, bytes, bytes]:
+        """Serialize (state/flight, state/odometry, state/navsat, /tf) of ``x``, stamped t_ns."""
         flight = self._flight.encode_outputs(t_ns, self._flight_outputs(x))
-        odometry = self._odometry.encode(t_ns, convert.odometry_values_of_state(
-            x, earth_rate_rad_s=self._earth_rate))
+        pose_twist = convert.odometry_values_of_state(x, earth_rate_rad_s=self._earth_rate)
+        odometry = self._odometry.encode(t_ns, pose_twist)
         # NavSatFix: WGS-84 geodetic coordinates of the ECEF position (state/flight keeps the
         # spherical Earth's latitude, longitude and altitude).
         navsat = self._navsat.encode(t_ns, convert.navsat_values(
             *convert.geodetic_from_ecef(x[0:3])))
-        return flight, odometry, navsat
+        tf = self._tf.encode(t_ns, pose_twist[:convert.TRANSFORM_VALUES])
+        return flight, odometry, navsat, tf
+
+    def static_transform(self, x0: np.ndarray) -> object:
+        """``/tf_static`` of a run from ``x0``: ``earth`` -> ``local_enu`` (stamp 0)."""
+        return convert.local_enu_transform(x0[0:3], self.model.earth.radius_m)
 
 
 class _Timing:
@@ -168,9 +181,8 @@ class DynamicsRun:
         self.pulsed = config.controls.thrust_mode == 'pulses'
         self.integrator = StepIntegrator.for_problem(config, model)
         self.views = StateViews(model, scenario.vehicle)
-        self.controls = convert.joint_state_codec(control_names(config.controls.thrust_mode))
-        self.state_codec = convert.joint_state_codec(STATE_VECTOR_NAMES)
-        self.state_values = np.zeros(len(STATE_VECTOR_NAMES))
+        self.controls = convert.vehicle_controls_codec(config.controls.thrust_mode)
+        self.state_codec = convert.vehicle_state_codec()
         self.timing = _Timing()
         #: The step reached (the last state published).
         self.step = 0
@@ -185,25 +197,25 @@ class DynamicsRun:
                                   'the trimmed initial state from inverse_simulation')
         if initial is None:
             return None
-        x0 = convert.vector_from_joint_state(initial, STATE_VECTOR_NAMES,
-                                             'initial_state')[:14].copy()
+        x0 = convert.values_of_vehicle_state(initial, 'initial_state')[:14].copy()
         return x0 if self.truth_initial_state is None else self.truth_initial_state(x0)
 
     def run(self, x: np.ndarray) -> None:
         """Run the lockstep from state ``x`` until the end, a stop or a missing reply."""
-        from sensor_msgs.msg import JointState
+        from aeroassist_msgs.msg import VehicleControls, VehicleState
         gn, cfg = self.gn, self.gn.config
-        server = LockstepServer(gn.node, {'controls': JointState}, cfg.lockstep, stop=gn.stop,
-                                raw=True)
+        server = LockstepServer(gn.node, {'controls': VehicleControls}, cfg.lockstep,
+                                stop=gn.stop, raw=True)
         gn.params.on_change(lambda new: setattr(server, 'config', new.lockstep))
-        state_publisher = server.publisher('state/vector', JointState)
-        for topic in VIEW_TOPICS:
+        state_publisher = server.publisher('state/vector', VehicleState)
+        for topic in (*VIEW_TOPICS, '/tf_static'):
             gn.publisher(topic)
         recorders = cfg.recorder_subscribers
         try:
             server.start({state_publisher.topic_name: 1 + recorders,
                           server.clock_publisher.topic_name: recorders})
-            gn.wait_for_readers(dict.fromkeys(VIEW_TOPICS, recorders))
+            gn.wait_for_readers(dict.fromkeys((*VIEW_TOPICS, '/tf_static'), recorders))
+            gn.publish('/tf_static', self.views.static_transform(x))
             gn.report('OK', f'running {self.n_steps} steps of {self.dt} s',
                       scenario=self.scenario.name, steps=self.n_steps, step_s=self.dt,
                       time_offset_s=self.problem.time_offset_s)
@@ -231,11 +243,8 @@ class DynamicsRun:
         t_ns = k * self.dt_ns
         gn.sim_time_s = k * self.dt
         tick = time.perf_counter()
-        values = self.state_values
-        values[:14] = x
-        values[14] = self.integrator.impulse_excess_Ns
-        values[15] = k
-        server.request(t_ns, [(state_publisher, self.state_codec.encode(t_ns, values))])
+        state = self.state_codec.encode_state(t_ns, x, self.integrator.impulse_excess_Ns, k)
+        server.request(t_ns, [(state_publisher, state)])
         gn.count('/clock')
         gn.count('state/vector')
         tock = time.perf_counter()
@@ -275,8 +284,9 @@ class DynamicsRun:
             bad = int(np.flatnonzero(~np.isfinite(x))[0])
             raise FloatingPointError(
                 f'step {k + 1} (t = {t + self.dt:.3f} s): state/vector: the 6-DOF state '
-                f'integrated from step {k} is not finite: position[{bad}] '
-                f'({STATE_VECTOR_NAMES[bad]}) is {x[bad]!r}')
+                f'integrated from step {k} is not finite: VehicleState.'
+                f'{convert.VEHICLE_STATE_FIELDS[bad]} ({STATE_VECTOR_NAMES[bad]}) is '
+                f'{x[bad]!r}')
         timing.integrate += time.perf_counter() - tock
         return x
 

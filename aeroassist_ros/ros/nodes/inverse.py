@@ -30,7 +30,6 @@ ROS parameters: ``scenario``, ``overrides`` and the scenario's values (see
 
 from __future__ import annotations
 
-import array
 from collections.abc import Sequence
 import dataclasses
 import sys
@@ -40,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from .. import convert
-from ..contract import control_names, SATURATION_LIMITS, STATE_VECTOR_NAMES
+from ..contract import control_names, SATURATION_LIMITS
 from ..lockstep import LockstepClient, LockstepError
 from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main
 from ..problem import graph_problem
@@ -83,12 +82,8 @@ DYNAMIC = ('state_timeout_s', 'status_period_s')
 
 
 def state_message(x: np.ndarray, impulse_excess_Ns: float, step: int, t_ns: int) -> Any:
-    """``sensor_msgs/JointState`` of a state (``state/vector``, ``initial_state``) at t_ns."""
-    from sensor_msgs.msg import JointState
-    msg = JointState(name=list(STATE_VECTOR_NAMES),
-                     position=array.array('d', [*x, impulse_excess_Ns, float(step)]))
-    msg.header.stamp = convert.time_from_nanoseconds(t_ns)
-    return msg
+    """``aeroassist_msgs/VehicleState`` of a state (``state/vector``, ``initial_state``) at t_ns."""
+    return convert.vehicle_state_message(x, impulse_excess_Ns, step, t_ns)
 
 
 class InverseResponder:
@@ -154,16 +149,12 @@ class InverseResponder:
         self._outputs = BufferedFunction(model.outputs_function())
         self._roll = model.output_names.index('roll')
         self._sideslip = model.output_names.index('sideslip')
-        self.command_names = (
-            ['command/angle_of_attack', 'command/sideslip', 'command/bank_angle',
-             'command/thrust', 'command/roll_rate', 'command/pitch_rate', 'command/yaw_rate']
-            + [f'desired/{n}' for n in engine.law_names]
-            + (['desired/roll_rate_law'] if self._roll_law is not None else [])
-            + ['cost', 'newton_iterations', 'residual']
-            + [f'saturated/{n}' for n in SATURATION_LIMITS])
-        self._states = convert.joint_state_codec(STATE_VECTOR_NAMES)
-        self._controls = convert.joint_state_codec(self.control_names)
-        self._commands = convert.joint_state_codec(self.command_names)
+        #: The laws of ``guidance/commands`` (``desired_names``): the engine's, the roll law.
+        self.desired_names = [*engine.law_names,
+                              *(['roll_rate_law'] if self._roll_law is not None else [])]
+        self._states = convert.vehicle_state_codec()
+        self._controls = convert.vehicle_controls_codec(config.controls.thrust_mode)
+        self._commands = convert.guidance_commands_codec(self.desired_names)
         self.t_ns = 0
 
     def compute(self, request: bytes, stamp_ns: int) -> bytes | None:
@@ -219,8 +210,8 @@ class InverseResponder:
             bad = int(np.flatnonzero(~np.isfinite(reply))[0])
             raise FloatingPointError(
                 f'step {k} (t = {t:.3f} s): controls: the inverse simulation computed '
-                f'position[{bad}] ({self.control_names[bad]}) = {reply[bad]!r}; not published')
-        return self._controls.encode(stamp_ns, reply)
+                f'VehicleControls.{self.control_names[bad]} = {reply[bad]!r}; not published')
+        return self._controls.encode_controls(stamp_ns, reply)
 
     def speculate(self) -> None:
         """Predict the next state and compute its step ahead (see the class notes)."""
@@ -257,10 +248,10 @@ class InverseResponder:
             y = self._outputs(self._state)
             desired.append(-self.engine.chi0_1_s * y[self._roll]
                            - self._roll_law * y[self._sideslip])
-        saturated = [1.0 if name in result.saturated else 0.0 for name in SATURATION_LIMITS]
-        values = [*result.pseudo_controls, *result.rate_command, *desired, result.cost,
-                  float(result.iterations), result.residual, *saturated]
-        return self._commands.encode(self.t_ns, values)
+        saturated = [name in result.saturated for name in SATURATION_LIMITS]
+        return self._commands.encode(self.t_ns, [*result.pseudo_controls, *result.rate_command],
+                                     desired, result.cost, result.iterations, result.residual,
+                                     saturated)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -276,7 +267,7 @@ class _Speculation:
 
 
 def _run(gn: GraphNode) -> int:
-    from sensor_msgs.msg import JointState
+    from aeroassist_msgs.msg import VehicleControls, VehicleState
     scenario = gn.load_scenario()
     cfg = gn.config
     if scenario.kind != 'inverse':
@@ -313,7 +304,7 @@ def _run(gn: GraphNode) -> int:
             gn.log.warning(f'speculation: {responder.speculation_given_up}')
         responder.speculate()
 
-    client = LockstepClient(gn.node, 'state/vector', JointState, 'controls', JointState,
+    client = LockstepClient(gn.node, 'state/vector', VehicleState, 'controls', VehicleControls,
                             responder.compute, cfg.lockstep, stop=gn.stop,
                             after_reply=after_reply, raw=True)
     gn.published.setdefault('controls', 0)

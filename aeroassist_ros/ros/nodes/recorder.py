@@ -30,7 +30,7 @@ from ..contract import recording_copy, VIEWS
 from ..convert import stamp_of_cdr
 from ..messages import message_class
 from ..runtime import Inbox
-from ...bags.definitions import leading_stamp, type_hash
+from ...bags.definitions import stamp_offset, type_hash
 from ...bags.writer import BagWriteError, BagWriter, BagWriterConfig
 from ...core.config.params import param
 
@@ -114,7 +114,7 @@ class Recorder:
         self.wanted = (self.wanted - set(self.copies.values())) | set(self.copies)
         self.record_all = record_all
         self.exclude = [re.compile(e) for e in exclude]
-        self._pairs: list[tuple[Any, int, bool, bool]] = []  # sub, channel, clock?, stamped?
+        self._pairs: list[tuple[Any, int, bool, int | None]] = []  # sub, channel, clock?, stamp at
         self._inbox = Inbox(node, [])
         self._skipped: set[str] = set()
         self._sim_now_ns = 0
@@ -174,10 +174,11 @@ class Recorder:
             digest = type_hash(type_name) or (hashes.pop() if len(hashes) == 1 else '')
             channel = self.writer.add_topic(name, type_name, offered, digest)
             is_clock = topic == self.clock_topic
-            stamped = self.config.time_source == 'header' and leading_stamp(type_name)
+            # The offset of the stamp that dates the message (None: none, or not wanted).
+            stamped = stamp_offset(type_name) if self.config.time_source == 'header' else None
 
             def on_message(data: bytes, info: dict[str, Any], channel: int = channel,
-                           is_clock: bool = is_clock, stamped: bool = stamped) -> None:
+                           is_clock: bool = is_clock, stamped: int | None = stamped) -> None:
                 self._record(channel, is_clock, data, info, stamped)
 
             subscription = self.node.create_subscription(msg_type, topic, on_message, qos,
@@ -192,13 +193,14 @@ class Recorder:
         return added
 
     def _record(self, channel: int, is_clock: bool, data: bytes, info: dict[str, Any],
-                stamped: bool = False) -> None:
-        # A leading Header or Time has the layout of a Clock; data that is not plain CDR
-        # (None) keeps the latest /clock.
-        stamp = stamp_of_cdr(data) if is_clock or stamped else None
+                stamped: int | None = None) -> None:
+        # A leading Header or Time has the layout of a Clock (offset 4), /tf its first
+        # transform's (offset 8); data that is not plain CDR (None) keeps the latest /clock.
+        stamp = (stamp_of_cdr(data) if is_clock else
+                 stamp_of_cdr(data, stamped) if stamped is not None else None)
         if is_clock and stamp is not None:
             self._sim_now_ns = stamp
-        if stamped:
+        if stamped is not None:
             log_ns = self._sim_now_ns if stamp is None else stamp
         elif self.config.time_source == 'receive':
             log_ns = info['received_timestamp']
