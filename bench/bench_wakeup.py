@@ -6,9 +6,10 @@ What a lockstep step pays that a tight loop does not: waking up, and waking othe
 In strict lockstep every node waits (sleeps) between two of its steps, and every message wakes
 the processes that read it. This prints, as medians, on the machine it runs on:
 
-1. the time of one rclpy ``publish`` of the serialized state vector (a 16-value JointState, as
-   the dynamics node publishes it) to 0, 1, 2 and 3 subscriber processes that wait for it,
-   back to back and after a 0.3 ms pause (as a lockstep peer publishes: right after waking);
+1. the time of one rclpy ``publish`` of the serialized state vector (an
+   ``aeroassist_msgs/VehicleState``, as the dynamics node publishes it) to 0, 1, 2 and 3
+   subscriber processes that wait for it, back to back and after a 0.3 ms pause (as a lockstep
+   peer publishes: right after waking);
 2. the inverse engine's step and the 6-DOF step of ``case3_nominal``, in one process, in a
    tight loop and after a 0.3 ms pause before each step (what the inverse simulation and the
    dynamics node do between two messages).
@@ -47,13 +48,13 @@ def _qos():
 
 def _subscriber(seconds: float) -> None:
     """Take every message of ``wake`` as it comes, waiting in a wait set (a lockstep peer)."""
+    from aeroassist_msgs.msg import VehicleState
     import rclpy
-    from sensor_msgs.msg import JointState
 
     from aeroassist_ros.ros import runtime
     rclpy.init()
     node = rclpy.create_node(f'wake_subscriber_{os.getpid()}')
-    subscription = node.create_subscription(JointState, 'wake', lambda msg: None, _qos(),
+    subscription = node.create_subscription(VehicleState, 'wake', lambda msg: None, _qos(),
                                             raw=True)
     inbox = runtime.Inbox(node, [subscription])
     end = time.monotonic() + seconds
@@ -66,26 +67,24 @@ def _subscriber(seconds: float) -> None:
 
 
 def _publish_times(env: dict, subscribers: int, count: int, pause_s: float) -> dict:
+    from aeroassist_msgs.msg import VehicleState
     import numpy as np
     import rclpy
     from rclpy.duration import Duration
-    from sensor_msgs.msg import JointState
 
     from aeroassist_ros.ros import convert
-    from aeroassist_ros.ros.contract import STATE_VECTOR_NAMES
     children = [subprocess.Popen([sys.executable, str(Path(__file__).resolve()), '--role',
                                   'sub'], env=env) for _ in range(subscribers)]
     try:
         node = rclpy.create_node(f'wake_publisher_{subscribers}')
-        publisher = node.create_publisher(JointState, 'wake', _qos())
+        publisher = node.create_publisher(VehicleState, 'wake', _qos())
         deadline = time.monotonic() + 30.0
         while publisher.get_subscription_count() < subscribers:
             if time.monotonic() > deadline:
                 raise RuntimeError(f'{subscribers} subscribers did not match within 30 s')
             time.sleep(0.05)
         time.sleep(0.5)
-        data = convert.joint_state_codec(STATE_VECTOR_NAMES).encode(
-            0, np.zeros(len(STATE_VECTOR_NAMES)))
+        data = convert.vehicle_state_codec().encode_state(0, np.zeros(14), 0.0, 0)
         result = {}
         for label, pause in (('back to back', 0.0), ('after a pause', pause_s)):
             times = []

@@ -475,7 +475,7 @@ def write_graph_bag(histories, bag_dir, scenario, chunk_size=786_432, typed=True
                 for topic, kind in types.items()}
 
     def typed_message(topic, names, values):
-        """The typed message of the JointState ``names`` and ``values``, as a dict."""
+        """Return the typed message of the JointState ``names`` and ``values``, as a dict."""
         value = dict(zip(names, (float(v) for v in values)))
         fields = float64_fields(definitions[topic])
         if topic == 'state/vector':
@@ -520,7 +520,7 @@ def write_graph_bag(histories, bag_dir, scenario, chunk_size=786_432, typed=True
 
 @pytest.fixture(scope='module', params=['typed', 'joint_state'])
 def bag_dir(run_dirs, tmp_path_factory, request):
-    """A bag of case1 as the graph records it today (typed) and as it did before (JointState)."""
+    """Write a bag of case1 as the graph records it now (typed) and did before (JointState)."""
     histories = read_histories(run_dirs / 'case1' / 'histories.npz')
     return write_graph_bag(histories, tmp_path_factory.mktemp('bags') / 'case1_bag', 'case1',
                            chunk_size=4096, typed=request.param == 'typed')

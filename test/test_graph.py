@@ -144,7 +144,7 @@ def _stamp(msg):
 
 
 def _values(msg, fields):
-    """The float64 ``fields`` of a decoded typed message, as an array."""
+    """Return the float64 ``fields`` of a decoded typed message, as an array."""
     return np.array([getattr(msg, name) for name in fields], dtype=float)
 
 
@@ -247,6 +247,55 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
                                                    abs=1e-12)
         assert values['altitude'] == pytest.approx(np.linalg.norm(x[0:3]) - 6371e3, abs=1e-6)
         assert values['speed'] == pytest.approx(np.linalg.norm(x[3:6]), rel=1e-12)
+
+
+def test_tf_in_the_bag_is_the_state_vector(runs):
+    """
+    /tf: earth -> base_link at every state, position bit for bit, attitude q_BE with FLU.
+
+    /tf_static: one earth -> local_enu, at the initial state's sub-vehicle point on the sphere.
+    """
+    from aeroassist_ros.core.earth.attitude import dcm_from_quaternion
+    from aeroassist_ros.core.earth.constants import EARTH_RADIUS_M
+    from scipy.spatial.transform import Rotation
+
+    by_topic = {}
+    with BagReader(runs['case1'] / 'graph' / 'bag') as reader:
+        info = reader.topics
+        for m in reader.messages(['/state/vector', '/tf', '/tf_static', '/initial_state']):
+            by_topic.setdefault(m.topic, []).append(m)
+    assert info['/tf'].type_name == info['/tf_static'].type_name == 'tf2_msgs/msg/TFMessage'
+    assert info['/tf_static'].offered_qos_profiles[0]['durability'] == 'transient_local'
+    states = {_stamp(m.message): m.message for m in by_topic['/state/vector']}
+    transforms = {_stamp(m.message): m for m in by_topic['/tf']}
+    assert set(transforms) == set(states)
+    flu_from_frd = np.diag([1.0, -1.0, -1.0])  # pi about body x (REP-103)
+    for stamp, state in states.items():
+        (transform,) = transforms[stamp].message.transforms
+        assert transforms[stamp].log_time_ns == stamp  # the recorder dates /tf by its stamp
+        assert (transform.header.frame_id, transform.child_frame_id) == ('earth', 'base_link')
+        t = transform.transform.translation
+        assert _values(t, 'xyz').tobytes() == _values(state, VEHICLE_STATE_FIELDS[0:3]).tobytes()
+        q_BE = _values(state, VEHICLE_STATE_FIELDS[6:10])
+        dcm_BE = np.asarray(dcm_from_quaternion(q_BE / np.linalg.norm(q_BE)))  # ECEF -> FRD
+        q = transform.transform.rotation
+        assert q.w >= 0.0
+        np.testing.assert_allclose(Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix(),
+                                   dcm_BE.T @ flu_from_frd, rtol=0, atol=1e-12)
+    (static,) = by_topic['/tf_static']
+    (enu,) = static.message.transforms
+    assert (enu.header.frame_id, enu.child_frame_id) == ('earth', 'local_enu')
+    (initial,) = by_topic['/initial_state']
+    r0 = _values(initial.message, VEHICLE_STATE_FIELDS[0:3])
+    up = r0 / np.linalg.norm(r0)
+    origin = _values(enu.transform.translation, 'xyz')
+    np.testing.assert_allclose(origin, EARTH_RADIUS_M * up, rtol=1e-15, atol=1e-8)
+    q = enu.transform.rotation
+    ecef_from_enu = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
+    east = np.cross([0.0, 0.0, 1.0], up)
+    np.testing.assert_allclose(ecef_from_enu, np.column_stack(
+        [east / np.linalg.norm(east), np.cross(up, east / np.linalg.norm(east)), up]),
+        atol=1e-12)
 
 
 @pytest.mark.parametrize('name, redundant', [('case1_onoff', False), ('case3_redundant', True)])

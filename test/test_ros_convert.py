@@ -424,7 +424,7 @@ def test_flight_outputs_codec_puts_each_output_in_its_named_field():
 # -- the graph's own messages (aeroassist_msgs) and /tf ------------------------------------------
 
 def _typed_readers(type_name):
-    """Decoders of ``type_name`` by rosbags and by mcap_ros2, from its stored definition."""
+    """Return decoders of ``type_name`` by rosbags and mcap_ros2, from its stored definition."""
     from aeroassist_ros.bags.definitions import message_definition
     from mcap_ros2._dynamic import generate_dynamic
     from rosbags.typesys import get_typestore, get_types_from_msg, Stores

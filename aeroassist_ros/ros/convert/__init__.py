@@ -58,11 +58,11 @@ from .state import (odometry_codec, odometry_from_state, ODOMETRY_VALUES, odomet
 from .status import (diagnostic_array_from_status, NodeStatus, status_from_diagnostic_array,
                      STATUS_LEVELS)
 from .transforms import (LOCAL_ENU_FRAME, local_enu_transform, local_enu_values,
-                         tf_codec, TRANSFORM_VALUES, transform_message)
+                         tf_codec, transform_message, TRANSFORM_VALUES)
 from .vectors import (joint_state_from_named, named_from_joint_state, NamedVector,
                       vector_from_joint_state)
-from .vehicle import (THRUST_MODES, VEHICLE_CONTROLS_FIELDS, VEHICLE_STATE_FIELDS,
-                      values_of_vehicle_state, vehicle_controls_codec, vehicle_state_codec,
+from .vehicle import (THRUST_MODES, values_of_vehicle_state, vehicle_controls_codec,
+                      VEHICLE_CONTROLS_FIELDS, vehicle_state_codec, VEHICLE_STATE_FIELDS,
                       vehicle_state_message, VehicleControlsCodec, VehicleStateCodec)
 
 __all__ = [

@@ -211,7 +211,7 @@ def _plain(value: Any) -> Any:
 
 
 def _stamp_field(msg: Any) -> Time:
-    """The first ``builtin_interfaces/Time`` of a message (Clock, a header, /tf's first)."""
+    """Return the first ``builtin_interfaces/Time`` of a message (Clock, header, /tf's first)."""
     if isinstance(msg, Clock):
         return msg.clock
     if hasattr(msg, 'transforms'):  # tf2_msgs/TFMessage

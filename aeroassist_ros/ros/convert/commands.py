@@ -84,7 +84,7 @@ class GuidanceCommandsCodec:
 
     def message(self, commands: Any, desired: Any, cost: float, iterations: int,
                 residual: float, saturated: Sequence[bool]) -> GuidanceCommands:
-        """The message object (unstamped) of the values :meth:`encode` takes."""
+        """Build the message object (unstamped) of the values :meth:`encode` takes."""
         msg = GuidanceCommands()
         msg.header.frame_id = BODY_FRAME
         for name, value in zip(COMMAND_FIELDS, np.asarray(commands, dtype=float).tolist()):

@@ -1,7 +1,7 @@
 # Copyright 2026 aeroassist_ros maintainers
 # SPDX-License-Identifier: Apache-2.0
 """
-The frames on ``/tf`` and ``/tf_static`` (REP-103, REP-105): ``earth``, ``base_link``, ``local_enu``.
+The frames of ``/tf`` and ``/tf_static`` (REP-103, REP-105): earth, base_link, local_enu.
 
 ``/tf`` (``tf2_msgs/TFMessage``, one transform per step, stamp t_k): ``earth`` (ECEF) ->
 ``base_link`` (body FLU at the c.g.). Translation: r_BE_E [m], the state's position bit for
@@ -93,6 +93,6 @@ def local_enu_values(r_BE_E: Any, earth_radius_m: float) -> np.ndarray:
 
 
 def local_enu_transform(r_BE_E: Any, earth_radius_m: float) -> TFMessage:
-    """``/tf_static`` message ``earth`` -> ``local_enu`` (see :func:`local_enu_values`), stamp 0."""
+    """Return ``/tf_static``'s ``earth`` -> ``local_enu`` (:func:`local_enu_values`), stamp 0."""
     return transform_message(local_enu_values(r_BE_E, earth_radius_m), EARTH_FRAME,
                              LOCAL_ENU_FRAME)

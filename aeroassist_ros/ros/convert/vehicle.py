@@ -84,7 +84,7 @@ def vehicle_state_message(x: Any, impulse_excess_Ns: float, step: int,
 
 def values_of_vehicle_state(msg: Any, topic: str) -> np.ndarray:
     """
-    The 16 values (x, impulse excess, k) of a ``VehicleState`` object, checked.
+    Return the 16 values (x, impulse excess, k) of a ``VehicleState`` object, checked.
 
     Raises
     ------

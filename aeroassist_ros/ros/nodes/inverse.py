@@ -82,7 +82,7 @@ DYNAMIC = ('state_timeout_s', 'status_period_s')
 
 
 def state_message(x: np.ndarray, impulse_excess_Ns: float, step: int, t_ns: int) -> Any:
-    """``aeroassist_msgs/VehicleState`` of a state (``state/vector``, ``initial_state``) at t_ns."""
+    """Return the ``VehicleState`` of a state (``state/vector``, ``initial_state``) at t_ns."""
     return convert.vehicle_state_message(x, impulse_excess_Ns, step, t_ns)
 
 
