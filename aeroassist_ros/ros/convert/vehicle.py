@@ -151,15 +151,16 @@ class VehicleControlsCodec(FixedLayoutCodec):
     """
     Codec of ``VehicleControls`` from the core's controls (``controls``, the lockstep reply).
 
+    :meth:`encode_controls` serializes the five values (thrust N, elevator, aileron, rudder rad,
+    throttle or pulse frequency); :meth:`values` reads them back from any serialized
+    ``VehicleControls`` of that mode, checked.
+
     Parameters
     ----------
     thrust_mode
         The run's thrust mode, ``continuous`` (the fifth value is the throttle [1]) or
         ``pulses`` (the pulse frequency [Hz]).
 
-    :meth:`encode_controls` serializes the five values (thrust N, elevator, aileron, rudder rad,
-    throttle or pulse frequency); :meth:`values` reads them back from any serialized
-    ``VehicleControls`` of that mode, checked.
     """
 
     def __init__(self, thrust_mode: str) -> None:
