@@ -178,12 +178,15 @@ def test_two_namespaced_graphs_side_by_side_in_one_domain_record_every_topic(
         assert summary['ros_domain_id'] == int(private_domain['ROS_DOMAIN_ID'])
         with BagReader(tmp_path / ns / 'bag') as reader:
             counts = {topic: info.message_count for topic, info in reader.topics.items()}
-        expected = {t.replace('/clock', f'/{ns}/clock') for t in recorded_topics(f'/{ns}')}
+        # /clock, /tf and /tf_static are remapped into the namespace
+        expected = {f'/{ns}{t}' if t in ('/clock', '/tf', '/tf_static') else t
+                    for t in recorded_topics(f'/{ns}')}
         # every topic of the graph in its namespace (guidance/path: optimal scenarios only)
         assert set(counts) == expected - {f'/{ns}/guidance/path'}
         for topic in ('state/vector', 'clock', 'state/odometry', 'state/navsat',
-                      'state/flight'):
+                      'state/flight', 'tf'):
             assert counts[f'/{ns}/{topic}'] == 31, topic
+        assert counts[f'/{ns}/tf_static'] == 1
         for topic in ('controls', 'guidance/commands'):
             assert counts[f'/{ns}/{topic}'] == 30, topic
 
@@ -250,7 +253,7 @@ def test_a_stalled_observer_on_every_view_costs_the_run_nothing(tmp_path, privat
         _finish(run)
         assert observer.poll() is None  # it was there, hung, the whole run
         assert observer.stdout is not None
-        assert observer.stdout.readline().startswith('stalled on 4 topics')
+        assert observer.stdout.readline().startswith(f'stalled on {len(VIEWS)} topics')
     finally:
         observer.kill()  # stopped: only SIGKILL ends it
         observer.wait(10)
@@ -258,6 +261,6 @@ def test_a_stalled_observer_on_every_view_costs_the_run_nothing(tmp_path, privat
     assert summary['completed'] and summary['bag_complete']
     with BagReader(tmp_path / 'run' / 'bag') as reader:
         counts = {topic: info.message_count for topic, info in reader.topics.items()}
-    for topic in ('/state/odometry', '/state/navsat', '/state/flight', '/state/vector'):
+    for topic in ('/state/odometry', '/state/navsat', '/state/flight', '/state/vector', '/tf'):
         assert counts[topic] == 2001, topic  # the recorder got every message
     assert counts['/guidance/commands'] == counts['/controls'] == 2000
