@@ -3,11 +3,12 @@
 """
 Serialized messages of fixed layout: the CDR bytes of the per-step traffic of the lockstep.
 
-:class:`FixedLayoutCodec` (and :func:`joint_state_codec`, :func:`clock_codec`; the odometry and
-NavSatFix codecs are beside their messages) give the CDR bytes of a message directly from the
-stamp and the values, for a run whose names and frame ids do not change; the bytes decode to
-the same messages as the object path (tests: rclpy, rosbags, mcap). :func:`stamp_of_cdr` reads
-the leading stamp of any serialized stamped message (the recorder's log time).
+:class:`FixedLayoutCodec` (and :func:`joint_state_codec`, :func:`clock_codec`; the codecs of
+the state, the controls, the flight outputs, the odometry, NavSatFix and ``/tf`` are beside
+their messages) give the CDR bytes of a message directly from the stamp and the values, for a
+run whose names and frame ids do not change; the bytes decode to the same messages as the
+object path (tests: rclpy, rosbags, mcap). :func:`stamp_of_cdr` reads the stamp of any
+serialized stamped message (the lockstep's matching, the recorder's log time).
 """
 
 from __future__ import annotations
