@@ -253,7 +253,8 @@ def test_tf_in_the_bag_is_the_state_vector(runs):
     """
     /tf: earth -> base_link at every state, position bit for bit, attitude q_BE with FLU.
 
-    /tf_static: one earth -> local_enu, at the initial state's sub-vehicle point on the sphere.
+    /tf_static: one earth -> local_enu, at the sub-vehicle point on the sphere of the state at
+    step 0 (the state flown: the trimmed initial state with the truth's errors).
     """
     from aeroassist_ros.core.earth.attitude import dcm_from_quaternion
     from aeroassist_ros.core.earth.constants import EARTH_RADIUS_M
@@ -262,7 +263,7 @@ def test_tf_in_the_bag_is_the_state_vector(runs):
     by_topic = {}
     with BagReader(runs['case1'] / 'graph' / 'bag') as reader:
         info = reader.topics
-        for m in reader.messages(['/state/vector', '/tf', '/tf_static', '/initial_state']):
+        for m in reader.messages(['/state/vector', '/tf', '/tf_static']):
             by_topic.setdefault(m.topic, []).append(m)
     assert info['/tf'].type_name == info['/tf_static'].type_name == 'tf2_msgs/msg/TFMessage'
     assert info['/tf_static'].offered_qos_profiles[0]['durability'] == 'transient_local'
@@ -285,8 +286,7 @@ def test_tf_in_the_bag_is_the_state_vector(runs):
     (static,) = by_topic['/tf_static']
     (enu,) = static.message.transforms
     assert (enu.header.frame_id, enu.child_frame_id) == ('earth', 'local_enu')
-    (initial,) = by_topic['/initial_state']
-    r0 = _values(initial.message, VEHICLE_STATE_FIELDS[0:3])
+    r0 = _values(states[0], VEHICLE_STATE_FIELDS[0:3])  # the state flown at step 0
     up = r0 / np.linalg.norm(r0)
     origin = _values(enu.transform.translation, 'xyz')
     np.testing.assert_allclose(origin, EARTH_RADIUS_M * up, rtol=1e-15, atol=1e-8)

@@ -11,7 +11,8 @@ quaternion q_BE (ECEF -> body FRD) composed with the FLU flip (pi about body x),
 (:func:`~aeroassist_ros.ros.convert.state.odometry_values_of_state`).
 
 ``/tf_static`` (transient local, once): ``earth`` -> ``local_enu``, a fixed ``map``-like frame
-to view a run in: origin at the sub-vehicle point of the run's initial state on the core's
+to view a run in: origin at the sub-vehicle point of the run's initial state (``state/vector``
+at step 0, the state the dynamics node flies from) on the core's
 spherical Earth (the point of radius ``earth_radius_m``, 6371 km by default, below the initial
 position along the geocentric vertical: geocentric latitude and longitude of r_BE_E(t_0), zero
 altitude), axes East, North, Up there (x East, y North, z Up along the sphere's outward normal;
