@@ -81,6 +81,8 @@ class GuidanceCommandsCodec:
         self._head = data[:4]
         self._middle = data[12:c_at]
         self._between = data[c_at + len(first):d_at]
+        self._commands = struct.Struct(f'<{len(COMMAND_FIELDS)}d')
+        self._laws = struct.Struct(f'<{n + 1}d')
 
     def message(self, commands: Any, desired: Any, cost: float, iterations: int,
                 residual: float, saturated: Sequence[bool]) -> GuidanceCommands:
@@ -108,19 +110,17 @@ class GuidanceCommandsCodec:
         largest residual (SI of each condition); ``saturated``: one flag per
         :data:`SATURATION_FIELDS`.
         """
-        block = np.asarray(commands, dtype='<f8')
-        laws = np.empty(len(self.desired_names) + 1, dtype='<f8')
-        laws[:-1] = desired
-        laws[-1] = cost
-        if block.shape != (len(COMMAND_FIELDS),) or len(saturated) != len(SATURATION_FIELDS):
-            raise ValueError(f'GuidanceCommands: {block.size} commands and {len(saturated)} '
-                             f'flags (expected {len(COMMAND_FIELDS)} and '
-                             f'{len(SATURATION_FIELDS)})')
         sec, nanosec = split_nanoseconds(t_ns, 'stamp')
-        return b''.join((self._head, _STAMP.pack(sec, nanosec), self._middle, block.tobytes(),
-                         self._between, laws.tobytes(),
-                         _TAIL.pack(int(iterations), float(residual),
-                                    *(bool(f) for f in saturated))))
+        try:
+            return b''.join((self._head, _STAMP.pack(sec, nanosec), self._middle,
+                             self._commands.pack(*commands), self._between,
+                             self._laws.pack(*desired, cost),
+                             _TAIL.pack(int(iterations), float(residual),
+                                        *(bool(f) for f in saturated))))
+        except struct.error:
+            raise ValueError(f'GuidanceCommands: {len(commands)} commands, {len(desired)} laws '
+                             f'and {len(saturated)} flags (expected {len(COMMAND_FIELDS)}, '
+                             f'{len(self.desired_names)} and {len(SATURATION_FIELDS)})') from None
 
 
 def guidance_commands_codec(desired_names: Sequence[str]) -> GuidanceCommandsCodec:

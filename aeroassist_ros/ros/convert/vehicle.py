@@ -30,7 +30,7 @@ import numpy as np
 
 from .codec import FixedLayoutCodec
 from .frames import BODY_FRAME, EARTH_FRAME
-from .stamps import nanoseconds_from_time, split_nanoseconds, time_from_nanoseconds
+from .stamps import nanoseconds_from_time, NS_PER_S, split_nanoseconds, time_from_nanoseconds
 
 __all__ = ['VEHICLE_STATE_FIELDS', 'VEHICLE_CONTROLS_FIELDS', 'VehicleStateCodec',
            'vehicle_state_codec', 'vehicle_state_message', 'values_of_vehicle_state',
@@ -49,6 +49,7 @@ VEHICLE_CONTROLS_FIELDS = tuple(name for name, kind in
 THRUST_MODES = {'continuous': VehicleControls.THRUST_CONTINUOUS,
                 'pulses': VehicleControls.THRUST_PULSES}
 _STEP = struct.Struct('<dQ')
+_U64 = struct.Struct('<Q')
 _STAMP = struct.Struct('<iI')
 _STATE_SIZE = 14
 
@@ -111,7 +112,7 @@ class VehicleStateCodec(FixedLayoutCodec):
 
     def __init__(self) -> None:
         super().__init__(_state_message, len(VEHICLE_STATE_FIELDS), integers=1)
-        if VEHICLE_STATE_FIELDS[_STATE_SIZE:] != ('impulse_excess',):
+        if VEHICLE_STATE_FIELDS[_STATE_SIZE:] != ('impulse_excess',) or self.stamp_at != 4:
             raise ValueError(f'aeroassist_msgs/VehicleState: float64 fields '
                              f'{VEHICLE_STATE_FIELDS} (expected 14 states and impulse_excess)')
 
@@ -135,9 +136,17 @@ class VehicleStateCodec(FixedLayoutCodec):
             Naming ``topic`` and the field, for a value that is not finite.
 
         """
-        decoded = self.decode(data)
-        if decoded is not None and np.all(np.isfinite(decoded[1])):
-            return decoded
+        at = self._values_at
+        if (len(data) == self.length and data[:4] == self._head
+                and data[12:at] == self._middle and data[at + 128:] == self._tail):
+            # The fixed layout, read in place: 15 float64, then the uint64 step.
+            values = np.empty(16)
+            values[:15] = np.frombuffer(data, dtype='<f8', count=15, offset=at)
+            step = _U64.unpack_from(data, at + 120)[0]
+            values[15] = step
+            sec, nanosec = _STAMP.unpack_from(data, 4)
+            if step < 2**53 and np.isfinite(values[:15]).all():
+                return sec * NS_PER_S + nanosec, values
         msg = self.message(data)
         return nanoseconds_from_time(msg.header.stamp), values_of_vehicle_state(msg, topic)
 
@@ -183,6 +192,9 @@ class VehicleControlsCodec(FixedLayoutCodec):
                 setattr(msg, name, value)
             return msg
         super().__init__(build, len(VEHICLE_CONTROLS_FIELDS))
+        if self.size != 6 or self.stamp_at != 4:
+            raise ValueError(f'aeroassist_msgs/VehicleControls: float64 fields '
+                             f'{VEHICLE_CONTROLS_FIELDS} (expected 6, after the header)')
 
     def encode_controls(self, t_ns: int, values: Any) -> bytes:
         """Serialize the five control values (see the class notes) stamped ``t_ns`` [ns]."""
@@ -201,9 +213,14 @@ class VehicleControlsCodec(FixedLayoutCodec):
             mode.
 
         """
-        decoded = self.decode(data)
-        if decoded is not None and np.all(np.isfinite(decoded[1][self._take])):
-            return decoded[0], decoded[1][self._take]
+        at = self._values_at
+        if (len(data) == self.length and data[:4] == self._head
+                and data[12:at] == self._middle and data[at + 48:] == self._tail):
+            # The fixed layout (this thrust mode), read in place.
+            values = np.frombuffer(data, dtype='<f8', count=6, offset=at)[self._take]
+            if np.isfinite(values).all():
+                sec, nanosec = _STAMP.unpack_from(data, 4)
+                return sec * NS_PER_S + nanosec, values
         msg = self.message(data)
         if msg.thrust_mode != self.thrust_mode:
             raise ValueError(f'{topic}: VehicleControls.thrust_mode is {msg.thrust_mode}, the '
