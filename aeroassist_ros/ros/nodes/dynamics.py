@@ -136,7 +136,7 @@ class StateViews:
         tf = self._tf.encode(t_ns, pose_twist[:convert.TRANSFORM_VALUES])
         return flight, odometry, navsat, tf
 
-    def static_transform(self, x0: np.ndarray) -> object:
+    def static_transform(self, x0: np.ndarray) -> Any:
         """``/tf_static`` of a run from ``x0``: ``earth`` -> ``local_enu`` (stamp 0)."""
         return convert.local_enu_transform(x0[0:3], self.model.earth.radius_m)
 
