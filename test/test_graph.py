@@ -29,6 +29,7 @@ from aeroassist_ros.core.mission.histories import read_histories
 from aeroassist_ros.core.mission.runner import run_scenario
 from aeroassist_ros.core.mission.scenarios import list_scenarios, load_scenario
 from aeroassist_ros.ros import contract
+from aeroassist_ros.ros.convert import VEHICLE_CONTROLS_FIELDS, VEHICLE_STATE_FIELDS
 from aeroassist_ros.ros.graph.run import NODE_CONFIGS, split_overrides
 import numpy as np
 import pytest
@@ -46,7 +47,7 @@ STEPS = 200
 #: Topics published once per step (and once more for the final state, for the dynamics').
 PER_STEP = {'/state/vector': STEPS + 1, '/clock': STEPS + 1, '/state/flight': STEPS + 1,
             '/state/odometry': STEPS + 1, '/state/navsat': STEPS + 1, '/controls': STEPS,
-            '/guidance/commands': STEPS}
+            '/guidance/commands': STEPS, '/tf': STEPS + 1}
 
 
 def _aeroassist(*args, env=None, timeout=240):
@@ -136,8 +137,15 @@ def test_the_bag_holds_every_message_published_without_gaps(runs):
 
 
 def _stamp(msg):
+    if hasattr(msg, 'transforms'):  # tf2_msgs/TFMessage: its transform's
+        msg = msg.transforms[0]
     stamp = msg.clock if hasattr(msg, 'clock') else msg.header.stamp
     return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def _values(msg, fields):
+    """Return the float64 ``fields`` of a decoded typed message, as an array."""
+    return np.array([getattr(msg, name) for name in fields], dtype=float)
 
 
 def test_the_bag_reads_back_identically_with_three_readers(runs):
@@ -146,22 +154,28 @@ def test_the_bag_reads_back_identically_with_three_readers(runs):
     from rosbags.rosbag2 import Reader
     from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
-    bag = runs['case1_onoff'] / 'graph' / 'bag'
-    topics = ('/state/vector', '/controls', '/state/flight', '/guidance/commands')
+    from aeroassist_msgs.msg import (FlightOutputs, GuidanceCommands, VehicleControls,
+                                     VehicleState)
 
-    from aeroassist_ros.ros.convert import FLIGHT_OUTPUT_FIELDS
+    bag = runs['case1_onoff'] / 'graph' / 'bag'
+    # The typed messages, field by field (every field but the header, in order).
+    fields = {topic: [name for name in kind.get_fields_and_field_types() if name != 'header']
+              for topic, kind in (('/state/vector', VehicleState), ('/controls', VehicleControls),
+                                  ('/state/flight', FlightOutputs),
+                                  ('/guidance/commands', GuidanceCommands))}
+    topics = tuple(fields)
+
+    def plain(value):
+        return [plain(v) for v in value] if isinstance(value, (list, tuple, np.ndarray)) \
+            else value
 
     def rows(messages):
         out = {}
         for topic, msg in messages:
             if topic not in topics:
                 continue
-            if hasattr(msg, 'name'):  # sensor_msgs/JointState
-                names, values = tuple(msg.name), tuple(float(v) for v in msg.position)
-            else:  # aeroassist_msgs/FlightOutputs, field by field
-                names = FLIGHT_OUTPUT_FIELDS
-                values = tuple(float(getattr(msg, name)) for name in names)
-            out.setdefault(topic, []).append((_stamp(msg), names, values))
+            values = tuple((name, plain(getattr(msg, name))) for name in fields[topic])
+            out.setdefault(topic, []).append((_stamp(msg), values))
         return out
 
     with BagReader(bag) as reader:
@@ -200,7 +214,7 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
     states = by_topic['/state/vector']
     assert set(states) == set(by_topic['/state/odometry']) == set(by_topic['/state/navsat'])
     for stamp in sorted(states)[::37]:
-        x = np.array(states[stamp].position[:14])
+        x = np.array([getattr(states[stamp], name) for name in VEHICLE_STATE_FIELDS[:14]])
         odometry = by_topic['/state/odometry'][stamp]
         assert (odometry.header.frame_id, odometry.child_frame_id) == ('earth', 'base_link')
         p = odometry.pose.pose.position
@@ -235,12 +249,61 @@ def test_the_state_views_in_the_bag_are_the_state_vector(runs):
         assert values['speed'] == pytest.approx(np.linalg.norm(x[3:6]), rel=1e-12)
 
 
+def test_tf_in_the_bag_is_the_state_vector(runs):
+    """
+    /tf: earth -> base_link at every state, position bit for bit, attitude q_BE with FLU.
+
+    /tf_static: one earth -> local_enu, at the sub-vehicle point on the sphere of the state at
+    step 0 (the state flown: the trimmed initial state with the truth's errors).
+    """
+    from aeroassist_ros.core.earth.attitude import dcm_from_quaternion
+    from aeroassist_ros.core.earth.constants import EARTH_RADIUS_M
+    from scipy.spatial.transform import Rotation
+
+    by_topic = {}
+    with BagReader(runs['case1'] / 'graph' / 'bag') as reader:
+        info = reader.topics
+        for m in reader.messages(['/state/vector', '/tf', '/tf_static']):
+            by_topic.setdefault(m.topic, []).append(m)
+    assert info['/tf'].type_name == info['/tf_static'].type_name == 'tf2_msgs/msg/TFMessage'
+    assert info['/tf_static'].offered_qos_profiles[0]['durability'] == 'transient_local'
+    states = {_stamp(m.message): m.message for m in by_topic['/state/vector']}
+    transforms = {_stamp(m.message): m for m in by_topic['/tf']}
+    assert set(transforms) == set(states)
+    flu_from_frd = np.diag([1.0, -1.0, -1.0])  # pi about body x (REP-103)
+    for stamp, state in states.items():
+        (transform,) = transforms[stamp].message.transforms
+        assert transforms[stamp].log_time_ns == stamp  # the recorder dates /tf by its stamp
+        assert (transform.header.frame_id, transform.child_frame_id) == ('earth', 'base_link')
+        t = transform.transform.translation
+        assert _values(t, 'xyz').tobytes() == _values(state, VEHICLE_STATE_FIELDS[0:3]).tobytes()
+        q_BE = _values(state, VEHICLE_STATE_FIELDS[6:10])
+        dcm_BE = np.asarray(dcm_from_quaternion(q_BE / np.linalg.norm(q_BE)))  # ECEF -> FRD
+        q = transform.transform.rotation
+        assert q.w >= 0.0
+        np.testing.assert_allclose(Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix(),
+                                   dcm_BE.T @ flu_from_frd, rtol=0, atol=1e-12)
+    (static,) = by_topic['/tf_static']
+    (enu,) = static.message.transforms
+    assert (enu.header.frame_id, enu.child_frame_id) == ('earth', 'local_enu')
+    r0 = _values(states[0], VEHICLE_STATE_FIELDS[0:3])  # the state flown at step 0
+    up = r0 / np.linalg.norm(r0)
+    origin = _values(enu.transform.translation, 'xyz')
+    np.testing.assert_allclose(origin, EARTH_RADIUS_M * up, rtol=1e-15, atol=1e-8)
+    q = enu.transform.rotation
+    ecef_from_enu = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
+    east = np.cross([0.0, 0.0, 1.0], up)
+    np.testing.assert_allclose(ecef_from_enu, np.column_stack(
+        [east / np.linalg.norm(east), np.cross(up, east / np.linalg.norm(east)), up]),
+        atol=1e-12)
+
+
 @pytest.mark.parametrize('name, redundant', [('case1_onoff', False), ('case3_redundant', True)])
 def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
     """Hits and misses (disturbed states) give the bytes a responder without prediction gives."""
     from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
     from aeroassist_ros.core.mission.model import build_model, surface_limits
-    from aeroassist_ros.ros.convert import joint_state_codec
+    from aeroassist_ros.ros.convert import vehicle_controls_codec, vehicle_state_codec
     from aeroassist_ros.ros.nodes.inverse import InverseResponder
 
     scenario = load_scenario(name, ['inverse.duration_s=4'])
@@ -255,8 +318,8 @@ def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
     plain, speculative = responders
     assert speculative.engine.redundant == redundant
     dynamics = StepIntegrator.for_problem(config, model)
-    states = joint_state_codec(contract.STATE_VECTOR_NAMES)
-    controls = joint_state_codec(plain.control_names)
+    states = vehicle_state_codec()
+    controls = vehicle_controls_codec(config.controls.thrust_mode)
     x = x0
     for k in range(plain.n_steps + 1):
         if k % 7 == 3:  # a disturbance the prediction cannot know: the next step is a miss
@@ -280,7 +343,7 @@ def test_speculation_gives_the_replies_of_a_plain_responder(name, redundant):
 def test_speculation_gives_up_on_states_it_never_predicts():
     from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
     from aeroassist_ros.core.mission.model import build_model, surface_limits
-    from aeroassist_ros.ros.convert import joint_state_codec
+    from aeroassist_ros.ros.convert import vehicle_controls_codec, vehicle_state_codec
     from aeroassist_ros.ros.nodes.inverse import InverseResponder
 
     scenario = load_scenario('case1', ['inverse.duration_s=3'])
@@ -290,8 +353,8 @@ def test_speculation_gives_up_on_states_it_never_predicts():
     engine, x, u0 = trimmed_engine(config, model, limits, rates)
     dynamics = StepIntegrator.for_problem(config, model)
     responder = InverseResponder(engine, u0, model, StepIntegrator.for_problem(config, model))
-    states = joint_state_codec(contract.STATE_VECTOR_NAMES)
-    controls = joint_state_codec(responder.control_names)
+    states = vehicle_state_codec()
+    controls = vehicle_controls_codec(config.controls.thrust_mode)
     for k in range(responder.n_steps):
         reply = responder.compute(states.encode(k * DT_NS, [*x, 0.0, float(k)]), k * DT_NS)
         responder.speculate()
@@ -463,27 +526,21 @@ def compute(self, request, stamp_ns):
     if reply is not None and self.next_step - 1 == FAULT_STEP:
         values = np.array([*self.u, self.last.thrust_command])
         values[1] = np.nan
-        reply = self._controls.encode(stamp_ns, values)
+        reply = self._controls.encode_controls(stamp_ns, values)
     return reply
 InverseResponder.compute = compute
 """),
     # The dynamics node publishes the state of step FAULT_STEP with an infinite component.
     'inf_state': ('dynamics', """
 import numpy as np
-from aeroassist_ros.ros import convert
-_codec = convert.joint_state_codec
-def joint_state_codec(names):
-    codec = _codec(names)
-    if 'step' in names:
-        encode = codec.encode
-        def faulty(t_ns, values):
-            values = np.array(values, dtype=float)
-            if int(values[15]) == FAULT_STEP:
-                values[4] = np.inf
-            return encode(t_ns, values)
-        codec.encode = faulty
-    return codec
-convert.joint_state_codec = joint_state_codec
+from aeroassist_ros.ros.convert import vehicle
+_encode = vehicle.VehicleStateCodec.encode_state
+def faulty(self, t_ns, x, impulse_excess_Ns, step):
+    if step == FAULT_STEP:
+        x = np.array(x, dtype=float)
+        x[4] = np.inf
+    return _encode(self, t_ns, x, impulse_excess_Ns, step)
+vehicle.VehicleStateCodec.encode_state = faulty
 """),
     # The recorder's disk fills after 400 kB (partial write, then ENOSPC).
     'disk_full': ('recorder', """
@@ -526,10 +583,10 @@ def _executables(folder, fault):
 @pytest.mark.parametrize('fault, node, message', [
     ('nan_reply', 'dynamics',
      f'dynamics: ValueError: step {FAULT_STEP} (t = {FAULT_STEP / 10:.3f} s): controls: '
-     'JointState.position[1] (elevator) is nan: not a finite number'),
+     'VehicleControls.elevator is nan: not a finite number'),
     ('inf_state', 'inverse_simulation',
      f'inverse_simulation: ValueError: step {FAULT_STEP} (t = {FAULT_STEP / 10:.3f} s): '
-     'state/vector: JointState.position[4] (v_y_E) is inf: not a finite number'),
+     'state/vector: VehicleState.v_be_e_y is inf: not a finite number'),
 ])
 def test_a_non_finite_value_on_the_wire_ends_the_run_naming_topic_step_and_field(
         tmp_path, private_domain, fault, node, message):
@@ -545,9 +602,9 @@ def test_a_non_finite_value_on_the_wire_ends_the_run_naming_topic_step_and_field
     # and every reply before it, finite.
     with BagReader(launcher.out / 'bag') as reader:
         assert reader.complete
-        states = [(_stamp(m.message), np.array(m.message.position))
+        states = [(_stamp(m.message), _values(m.message, VEHICLE_STATE_FIELDS))
                   for m in reader.messages(['/state/vector'])]
-        controls = [(_stamp(m.message), np.array(m.message.position))
+        controls = [(_stamp(m.message), _values(m.message, VEHICLE_CONTROLS_FIELDS))
                     for m in reader.messages(['/controls'])]
     assert [t for t, _ in states] == [k * DT_NS for k in range(FAULT_STEP + 1)]
     assert all(np.all(np.isfinite(v)) for _, v in states[:FAULT_STEP])
@@ -814,7 +871,9 @@ def test_the_launch_file_starts_the_graph_with_the_recorder(monkeypatch):
     context.launch_configurations.update(namespace='sc1', use_sim_time='false')
     nodes = opaque.kwargs['function'](context)
     for node in nodes:
-        assert node.kwargs['ros_arguments'] == ['-r', '__ns:=/sc1', '-r', '/clock:=/sc1/clock']
+        assert node.kwargs['ros_arguments'] == ['-r', '__ns:=/sc1', '-r', '/clock:=/sc1/clock',
+                                                '-r', '/tf:=/sc1/tf',
+                                                '-r', '/tf_static:=/sc1/tf_static']
     assert set(contract.recorded_topics('/sc1')) <= set(nodes[0].kwargs['arguments'])
     for node in nodes[1:3]:
         assert node.kwargs['parameters'][-1]['use_sim_time'] is False
