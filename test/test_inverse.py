@@ -10,6 +10,7 @@ Delta i 0.01 deg) are checked on the independent 6-DOF integration of each full 
 import math
 
 from aeroassist_ros.core.config.params import ConfigError
+from aeroassist_ros.core.dynamics.common import BufferedFunction
 from aeroassist_ros.core.dynamics.propagation import (PiecewiseConstantControls, propagate,
                                                       PropagatorConfig)
 from aeroassist_ros.core.inverse import InverseConfig, InverseError
@@ -20,6 +21,7 @@ from aeroassist_ros.core.inverse.run import (chattering_index, roll_law_gain, ru
 from aeroassist_ros.core.mission.model import build_model, surface_limits
 from aeroassist_ros.core.mission.runner import run_inverse_scenario
 from aeroassist_ros.core.mission.scenarios import load_scenario
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -422,3 +424,49 @@ def test_the_redundant_problem_allocates_moments_in_one_compiled_call():
         u = compiled.u
         x = integrator.step(x, u, t)
     assert compiled_steps >= 25, compiled_steps
+
+
+def test_the_redundant_c_g_level_in_one_call_is_the_newton_kkt_iteration():
+    """
+    Its unrolled Newton-KKT iteration gives what the Python iteration gives, step by step.
+
+    The same iterations, the same Jacobian for the rates, the solution to the last bits (the
+    LU factorizations are LAPACK's in both, through CasADi and numpy); a singular Jacobian
+    makes the call fail (its outputs are not this call's), and the Python iteration decides.
+    """
+    from aeroassist_ros.core.inverse.run import StepIntegrator
+    scenario = load_scenario('case3_redundant', ['inverse.duration_s=3'])
+    config = scenario.config.inverse
+    model = build_model(scenario.vehicle)
+    limits, rates = surface_limits(scenario.vehicle)
+    engine, x, u = trimmed_engine(config, model, limits, rates)
+    assert engine._cg_unrolled is not None
+    integrator = StepIntegrator.for_problem(config, model)
+    unrolled = engine._cg_unrolled
+    for k in range(int(round(config.duration_s / config.step_s))):
+        t = k * config.step_s
+        direction = engine.inclination_direction(x, engine.turn_sign, engine._direction)
+        laws = engine.law_values(t)
+        w, iterations, accepted, _, _, jacobian, _ = unrolled(x, engine._w_prev, direction, laws,
+                                                              engine._surface)
+        assert accepted[0] == 1.0, k
+        engine._cg_unrolled = None
+        reference = engine.solve_cg(t, x, engine._w_prev, k, direction)
+        engine._cg_unrolled = unrolled
+        assert int(iterations[0]) == reference[1]
+        np.testing.assert_allclose(w, reference[0], rtol=1e-14, atol=1e-18)
+        np.testing.assert_array_equal(jacobian, engine._cg_jacobian)
+        u = engine.step(t, x, u, k).u
+        x = integrator.step(x, u, t)
+    at_rest = x.copy()
+    at_rest[3:6] = 0.0   # no finite Jacobian: not taken, the Python iteration reports it
+    with pytest.raises(InverseError, match='did not converge'):
+        engine.solve_cg(0.0, at_rest, engine._w_prev, 7, direction)
+    # What the fallback relies on: CasADi reports a singular factorization as a failed call.
+    matrix, rhs = ca.MX.sym('A', 2, 2), ca.MX.sym('b', 2)
+    lu = BufferedFunction(ca.Function('lu', [matrix, rhs], [ca.solve(
+        matrix, rhs, 'lapacklu', {'equilibration': False})]))
+    lu(np.eye(2), np.ones(2))
+    assert not lu.failed
+    lu(np.zeros((2, 2)), np.ones(2))
+    assert lu.failed

@@ -134,6 +134,16 @@ class BufferedFunction:
         return tuple(out.copy() if vector else self._reshaped(i)
                      for i, (out, vector) in enumerate(zip(self._out, self._vector)))
 
+    @property
+    def failed(self) -> bool:
+        """
+        Tell whether the last call stopped with an error, e.g. a singular linear system.
+
+        CasADi then stops the evaluation without raising: the outputs are those of an earlier
+        call, not of this one.
+        """
+        return bool(self._buffer.ret())
+
     def _reshaped(self, i: int) -> np.ndarray:
         return self._out[i].reshape(self._shapes[i], order='F').copy()
 

@@ -28,6 +28,10 @@ from ..earth.frames import cross3, dcm_NE, Earth, ecef_to_spherical, matmul, nor
 
 __all__ = ['CgLevel']
 
+#: Newton-KKT solves of the unrolled c.g. iteration (redundant problems; see
+#: :meth:`CgLevel._build_cg_unrolled`): the iterative solver takes 2 to 4 on case 3.
+_UNROLLED_ITERATIONS = 5
+
 
 class CgLevel(EngineBase):
     """The c.g. level: builds its functions and solves them at each step."""
@@ -146,10 +150,19 @@ class CgLevel(EngineBase):
             lagrangian = cost + ca.dot(mu, residual)
             system = ca.vertcat(ca.gradient(lagrangian, z), residual)
             unknowns = ca.vertcat(z, mu)
+            # The KKT matrix [[d2L/dz2, dc/dz^T], [dc/dz, 0]] by blocks: the symmetric
+            # Hessian of L costs a third fewer operations than the Jacobian of the whole
+            # system (which recomputes it without its symmetry); the same matrix up to
+            # rounding.
+            hessian, _ = ca.hessian(lagrangian, z)
+            conditions_z = ca.jacobian(residual, z)
+            system_jacobian = ca.blockcat([[hessian, conditions_z.T],
+                                           [conditions_z, ca.SX(n_eq, n_eq)]])
         else:
             cost = ca.SX(0.0)
             system = residual
             unknowns = z
+            system_jacobian = ca.jacobian(system, unknowns)
         self.n_unknowns = unknowns.numel()
         self.n_conditions = n_eq
         # The state derivative seen by the c.g. level: translation under the pseudo-controls
@@ -160,12 +173,77 @@ class CgLevel(EngineBase):
         args, names = ([x, unknowns, direction, law_in, surface],
                        ['x', 'w', 'd', 'laws', 'delta_filtered'])
         self._cg_newton = self._function('inverse_cg_newton', args, names,
-                                         [system, ca.jacobian(system, unknowns)], ['F', 'F_w'])
+                                         [system, system_jacobian], ['F', 'F_w'])
         self._cg_residual = self._function('inverse_cg_residual', args, names, [system],
                                            ['F'])
         self._cg_final = self._function('inverse_cg_final', args, names,
                                         [residual, cost, rate_seed],
                                         ['residual', 'cost', 'F_x_xdot_plus_F_t'])
+        self._cg_unrolled = (self._build_cg_unrolled() if self.redundant and cfg.fused
+                             else None)
+
+    def _build_cg_unrolled(self) -> BufferedFunction:
+        """
+        Build the Newton-KKT iteration of :meth:`solve_cg` unrolled into one call (redundant).
+
+        The same iteration, step by step: one Jacobian at the guess, then chord steps with it
+        (at most ``_UNROLLED_ITERATIONS`` solves, the angular update limited to 0.2 rad), each
+        residual evaluated only while the last step is at least ``newton_tolerance``, then
+        the final residual, cost and rate seed at the solution. The linear systems are solved
+        by LAPACK's LU with partial pivoting, as numpy's ``solve`` does (CasADi's LAPACK, so the
+        last bit may differ). It reports whether
+        the iterative solver would have stopped within these steps without a fresh Jacobian
+        (a step that contracts less than ten-fold asks for one); otherwise, and when the call
+        fails (a singular Jacobian stops the factorization), :meth:`solve_cg` iterates in
+        Python. A graph of a few dozen operations around the compiled functions
+        of the c.g. level, evaluated by CasADi's virtual machine (compiling it would compile
+        those functions again); it saves the Python loop's calls and conversions.
+        """
+        x = ca.MX.sym('x', 14)
+        guess = ca.MX.sym('w', self.n_unknowns)
+        direction = ca.MX.sym('d', 2)
+        laws = ca.MX.sym('laws', self._law_size)
+        surface = ca.MX.sym('delta_filtered', 3)
+        system_in = ca.MX.sym('F', self.n_unknowns)
+        args = [x, guess, direction, laws, surface]
+        newton = self._cg_newton.function
+        # The residual at a new iterate, skipped (the last one kept) once converged.
+        chord = ca.Function.if_else(
+            'inverse_cg_chord_residual',
+            ca.Function('keep', [*args, system_in], [system_in]),
+            ca.Function('evaluate', [*args, system_in], [self._cg_residual.function(*args)]))
+        lu = {'equilibration': False}
+        tol = self.config.newton_tolerance
+        system, jacobian = newton(*args)
+        w = guess
+        iterations = ca.MX(0.0)
+        converged = ca.MX(0.0)
+        chord_only = ca.MX(1.0)
+        previous = ca.MX(math.inf)
+        for k in range(_UNROLLED_ITERATIONS):
+            delta = ca.solve(jacobian, system, 'lapacklu', lu)
+            biggest = ca.mmax(ca.fabs(delta[0:3]))
+            delta = delta * ca.fmin(1.0, 0.2 / ca.fmax(biggest, 1e-300))
+            size = ca.mmax(ca.fabs(delta))
+            iterations = iterations + (1.0 - converged)
+            w = ca.if_else(converged, w, w - delta)
+            # The iterative solver takes a fresh Jacobian after a step that is not converged
+            # and contracts less than ten-fold: not this function's iteration.
+            chord_only = ca.logic_and(chord_only, ca.logic_or(
+                converged, ca.logic_or(size < tol, size < 0.1 * previous)))
+            converged = ca.logic_or(converged, size < tol)
+            previous = size
+            if k < _UNROLLED_ITERATIONS - 1:
+                system = chord(converged, x, w, direction, laws, surface, system)
+        residual, cost, seed = self._cg_final.function(x, w, direction, laws, surface)
+        function = ca.Function(
+            'inverse_cg_unrolled', args,
+            [w, iterations, converged * chord_only, ca.mmax(ca.fabs(residual)),
+             cost, jacobian, seed],
+            ['x', 'w', 'd', 'laws', 'delta_filtered'],
+            ['w_out', 'iterations', 'converged', 'residual', 'cost', 'F_w',
+             'F_x_xdot_plus_F_t'])
+        return BufferedFunction(function)
 
     def inclination_direction(self, x: np.ndarray, turn_sign: float = 1.0,
                               previous: np.ndarray | None = None) -> np.ndarray:
@@ -213,6 +291,15 @@ class CgLevel(EngineBase):
         w = np.array(guess, dtype=float)
         tol = self.config.newton_tolerance
         laws = self.law_values(t)
+        if self._cg_unrolled is not None:
+            # Taken when it converged as the iteration below would have; otherwise (more
+            # steps, a fresh Jacobian, a singular one: a failed call) the iteration decides.
+            solved, count, converged, largest, cost, jac, seed = self._cg_unrolled(
+                x, w, d, laws, self._surface)
+            if (not self._cg_unrolled.failed and converged[0]
+                    and np.all(np.isfinite(solved))):
+                self._cg_jacobian, self._cg_seed = jac, seed
+                return solved, int(count[0]), float(largest[0]), float(cost[0])
         system, jac = self._cg_newton(x, w, d, laws, self._surface)
         previous = math.inf
         for iteration in range(1, self.config.newton_max_iterations + 1):

@@ -224,7 +224,9 @@ class InverseConfig(Config):
                                       'disk; same numbers, several times faster)')
     fused: bool = param(True, unit='',
                         description='Solve a step in one compiled call when it converges in two '
-                                    'Newton iterations (falls back to the iterative solvers)')
+                                    'Newton iterations (redundant problems: the c.g.-level '
+                                    'Newton-KKT iteration in one call, the attitude level in '
+                                    'another; falls back to the iterative solvers)')
     newton_tolerance: float = param(1e-10, unit='1', minimum=1e-15, maximum=1e-2,
                                     description='Step-size tolerance of the per-step Newton solve')
     newton_max_iterations: int = param(20, unit='1', minimum=1, maximum=200,

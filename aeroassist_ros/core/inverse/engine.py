@@ -113,10 +113,11 @@ class InverseSimulation(CgLevel, AttitudeLevel):
         self._build_cg_level()
         self._build_attitude_level()
         # One call per step for nominal problems; the redundant problem's KKT system makes that
-        # call large (its compile time grows past a minute) for a small gain, so it keeps the
-        # separate functions.
+        # call large (its compile time grows past a minute), so its c.g. level is one call of
+        # its own (the Newton-KKT iteration unrolled around the compiled functions, see
+        # CgLevel._build_cg_unrolled) and its attitude level another.
         self._fused = self._build_fused() if config.fused and not self.redundant else None
-        # Its attitude half alone is small: the redundant problem uses it after its KKT solve.
+        # The attitude half alone is small: the redundant problem uses it after its KKT solve.
         self._fused_attitude = (self._build_fused_attitude() if config.fused and self.redundant
                                 else None)
         self.turn_sign = 1.0
