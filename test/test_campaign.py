@@ -44,8 +44,8 @@ def _campaign(tmp_path, duration=0.5, timeout=600.0, name='short'):
 
 
 def _without_times(records):
-    return [{k: v for k, v in r.items() if k not in ('wall_time_s', 'worker_pid', 'worker_peak_rss_MB')}
-            for r in records]
+    varying = ('wall_time_s', 'worker_pid', 'worker_peak_rss_MB')
+    return [{k: v for k, v in r.items() if k not in varying} for r in records]
 
 
 def test_the_draws_depend_on_the_seed_and_the_index_alone(tmp_path):
