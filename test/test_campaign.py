@@ -180,3 +180,30 @@ def test_the_command_runs_a_campaign_and_analyze_reads_it(tmp_path):
     bad = subprocess.run([str(BIN / 'aeroassist'), 'campaign', 'no_such_campaign', '--runs', '1',
                           '--out', str(out)], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and 'no_such_campaign' in bad.stderr
+
+
+def test_ctrl_c_stops_a_campaign_that_the_same_command_then_finishes(tmp_path):
+    """SIGINT (Ctrl-C): exit 130, the finished runs kept; run again: only the others run."""
+    import signal
+    import time
+    _campaign(tmp_path, name='interrupted')
+    out = tmp_path / 'f'
+    command = [str(BIN / 'aeroassist'), 'campaign', str(tmp_path / 'interrupted.yaml'),
+               '--runs', '12', '--workers', '2', '--out', str(out), '--quiet']
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                               text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    deadline = time.monotonic() + 300
+    while len(list(out.glob('runs/run_*.json'))) < 2:
+        assert process.poll() is None and time.monotonic() < deadline, process.stdout.read()
+        time.sleep(0.2)
+    process.send_signal(signal.SIGINT)
+    output, _ = process.communicate(timeout=120)
+    assert process.returncode == 130, output
+    assert 'interrupted' in output
+    kept = {p.name: p.read_bytes() for p in out.glob('runs/run_*.json')}
+    assert 2 <= len(kept) < 12
+    done = subprocess.run(command, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert len(read_runs(out)) == 12
+    assert {name: (out / 'runs' / name).read_bytes() for name in kept} == kept
