@@ -219,8 +219,10 @@ def test_every_graph_node_reports_on_diagnostics(tmp_path, private_domain):
                                                    for _ in iter(done.is_set, True)])
         spinner.start()
         try:
+            # 60 s of flight (not the 3 s of the others): the dynamics node, the lockstep's
+            # server, ends first; a 0.1 s lockstep can end before discovery has matched it.
             _finish(_start(tmp_path / 'run', dict(os.environ, **private_domain),
-                           '--namespace', 'diag'))
+                           '--namespace', 'diag', '--set', 'inverse.duration_s=60'))
             deadline = time.monotonic() + 5.0
             while len(seen) < 3 and time.monotonic() < deadline:
                 time.sleep(0.05)
