@@ -238,7 +238,7 @@ def pass_summary(inner: dict[str, Any], start_s: float, duration_s: float,
 
 def exit_guidance(scenario: Any, final_state: np.ndarray, final_time_s: float,
                   planned_impulse_up_east_north_m_s: Sequence[float],
-                  problem: Any = None) -> dict[str, Any]:
+                  problem: Any = None, truth_model: Any = None) -> dict[str, Any]:
     """
     Return the orbits the 6-DOF ends in after its pass: circularized open loop and re-planned.
 
@@ -250,7 +250,8 @@ def exit_guidance(scenario: Any, final_state: np.ndarray, final_time_s: float,
     :mod:`~aeroassist_ros.core.planner.problems.plane_change.exit_guidance`), each with its
     whole-manoeuvre propellant fraction ``propellant_fraction`` (1 - final mass / initial
     mass). The impulses burn at the truth's exhaust velocity. ``problem`` is the planner's
-    problem (built from the scenario when None).
+    problem and ``truth_model`` the 6-DOF's equations (each built from the scenario when
+    None).
     """
     from ..planner.problems.plane_change.exit_guidance import (
         open_loop_circularization, replan_circularization)
@@ -259,7 +260,8 @@ def exit_guidance(scenario: Any, final_state: np.ndarray, final_time_s: float,
     config: OptimalScenario = scenario.config
     if problem is None:
         problem = plane_change_problem(config.planner, scenario.vehicle, scenario.atmosphere)
-    truth_model, _ = world_of(scenario, build_model(scenario.vehicle, scenario.atmosphere))
+    if truth_model is None:
+        truth_model, _ = world_of(scenario, build_model(scenario.vehicle, scenario.atmosphere))
     exhaust = truth_model.propulsion.exhaust_velocity_m_s
     x_exit = point_mass_state_from_rigid_body(np.asarray(final_state, dtype=float),
                                               problem.earth)
@@ -333,6 +335,7 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
                                 histories['final_state'], model.earth),
         'exit_guidance': exit_guidance(scenario, histories['final_state'],
                                        float(histories['final_time']),
-                                       plan.impulses[1].up_east_north_m_s, plan.problem),
+                                       plan.impulses[1].up_east_north_m_s, plan.problem,
+                                       truth_model),
     })
     return histories, summary
