@@ -14,6 +14,7 @@ import time
 
 from aeroassist_ros.core.mission.scenarios import load_scenario
 from aeroassist_ros.core.planner.problems.plane_change import PlaneChangePlanner
+import numpy as np
 import pytest
 
 pytestmark = pytest.mark.ros
@@ -46,6 +47,16 @@ class ActionClient:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.client = RclpyActionClient(self.node, PlanPlaneChange, 'plan_plane_change')
+        # What the node publishes of the plans it served (latched, like a run's plan).
+        from nav_msgs.msg import Path
+        from trajectory_msgs.msg import JointTrajectory
+
+        from aeroassist_ros.ros.contract import latched_qos
+        self.profiles: list = []
+        self.paths: list = []
+        self.node.create_subscription(JointTrajectory, 'guidance/profile', self.profiles.append,
+                                      latched_qos())
+        self.node.create_subscription(Path, 'guidance/path', self.paths.append, latched_qos())
 
     def spin_until(self, condition, timeout_s: float, what: str):
         deadline = time.monotonic() + timeout_s
@@ -150,6 +161,15 @@ def test_a_goal_plans_with_feedback_and_a_cancelled_goal_ends_canceled(served):
     profile = convert.profile_from_joint_trajectory(result.profile)
     assert {'angle_of_attack', 'bank_angle', 'speed', 'thrust', 'time'} <= set(profile)
     assert profile['time'].values[-1] == plan.profiles['time_s'][-1]
+    # ... and the node published the same profile on guidance/profile, with its planned path.
+    client.spin_until(lambda: client.profiles and client.paths, 10.0, 'the served plan')
+    assert len(client.profiles) == 1
+    published = convert.profile_from_joint_trajectory(client.profiles[0])
+    assert set(published) == set(profile)
+    for name, joint in profile.items():
+        assert np.array_equal(published[name].values, joint.values), name
+    poses = client.paths[0].poses
+    assert len(poses) > 10 and client.paths[0].header.frame_id == 'earth'
 
     # A second goal, cancelled after its first feedback, ends CANCELED at once.
     feedback = []
@@ -165,6 +185,8 @@ def test_a_goal_plans_with_feedback_and_a_cancelled_goal_ends_canceled(served):
     assert not result.success and 'canceled' in result.message, node.output()[-3000:]
     assert took < 10.0, took
     assert len(feedback) < sum(n + 1 for n in plan.iterations.values())
+    client.executor.spin_once(timeout_sec=0.2)
+    assert len(client.profiles) == 1, 'a cancelled goal published a plan'
     assert node.alive
     assert node.stop() == 0, node.output()
 

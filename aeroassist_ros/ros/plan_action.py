@@ -23,6 +23,9 @@ thread, while the node's executor goes on serving cancel and result requests.
   the reason in ``message`` (a bad goal value, an unknown vehicle, an unreachable target, a
   plan missing its limits; the summary and profile are filled when there is a plan).
 - One goal at a time: a goal sent while another is being planned is rejected (logged).
+- A plan that succeeded is also handed to ``on_plan`` (the node publishes it on
+  ``guidance/profile`` and ``guidance/path``, latched, as a run's plan is: RViz, Foxglove and a
+  recorder see the last plan served without being action clients).
 
 The built planners (CasADi and IPOPT objects, seconds to build) are kept for the last
 ``planners_kept`` settings, so goals that change only Delta i_f reuse them.
@@ -61,11 +64,16 @@ class PlanActionServer:
         The configured vehicle (a goal's ``vehicle: ""``) and the atmosphere planned through.
     planners_kept
         Built planners kept for reuse (the last settings used).
+    on_plan
+        Called in the node's executor thread with each plan whose goal succeeded (a
+        :class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangeResult`), after
+        the goal's result is set; None: nothing.
 
     """
 
     def __init__(self, graph_node: Any, config: Any, vehicle: Any, atmosphere: Any,
-                 planners_kept: int = 2) -> None:
+                 planners_kept: int = 2,
+                 on_plan: Callable[[Any], None] | None = None) -> None:
         from aeroassist_msgs.action import PlanPlaneChange
         from rclpy.action import ActionServer
 
@@ -74,6 +82,7 @@ class PlanActionServer:
         self.vehicle = vehicle
         self.atmosphere = atmosphere
         self.planners_kept = max(1, int(planners_kept))
+        self.on_plan = on_plan
         self._planners: dict[tuple[Any, str], Any] = {}
         self._lock = threading.Lock()
         self._busy = False
@@ -125,7 +134,7 @@ class PlanActionServer:
                                         name=ACTION_NAME, daemon=True)
         self._worker.start()
         try:
-            outcome, result = await done
+            outcome, result, plan = await done
         finally:
             self._worker.join()
             self._worker = None
@@ -139,6 +148,8 @@ class PlanActionServer:
             text = f'{ACTION_NAME}: goal {outcome}: {result.message}'
             if outcome == 'succeeded':
                 self.graph_node.log.info(text)
+                if self.on_plan is not None and plan is not None:
+                    self.on_plan(plan)
             else:
                 self.graph_node.log.warning(text)
         finally:
@@ -153,7 +164,7 @@ class PlanActionServer:
             done.set_result(self._plan(goal_handle))
         except Exception as error:  # noqa: BLE001 - any failure becomes the goal's message
             done.set_result(('aborted', convert.plan_result(
-                False, f'{type(error).__name__}: {error}')))
+                False, f'{type(error).__name__}: {error}'), None))
 
     def _stop_requested(self, goal_handle: Any) -> bool:
         return self._stopping or goal_handle.is_cancel_requested
@@ -161,14 +172,14 @@ class PlanActionServer:
     def _stop_reason(self) -> str:
         return 'the node is stopping' if self._stopping else 'canceled'
 
-    def _plan(self, goal_handle: Any) -> tuple[str, Any]:
-        """Plan one goal: (outcome, ``PlanPlaneChange.Result``)."""
+    def _plan(self, goal_handle: Any) -> tuple[str, Any, Any]:
+        """Plan one goal: (outcome, ``PlanPlaneChange.Result``, the plan or None)."""
         from ..core.planner.solve import PlannerError
         try:
             request = convert.plan_request_from_goal(goal_handle.request)
             planner = self._planner(request)
         except (ValueError, ConfigError, OSError) as error:
-            return 'aborted', convert.plan_result(False, f'bad goal: {error}')
+            return 'aborted', convert.plan_result(False, f'bad goal: {error}'), None
         self.graph_node.log.info(
             f'{ACTION_NAME}: planning the plane change of {request.delta_i_deg:g} deg'
             + (f' with {request.changes}' if request.changes else '')
@@ -178,16 +189,17 @@ class PlanActionServer:
             plan = planner.solve(request.delta_i_deg, on_iteration=on_iteration)
         except PlannerError as error:
             if self._stop_requested(goal_handle):
-                return 'canceled', convert.plan_result(False, f'{self._stop_reason()}: IPOPT '
-                                                       f'stopped ({error.status})')
-            return 'aborted', convert.plan_result(False, str(error))
+                return 'canceled', convert.plan_result(
+                    False, f'{self._stop_reason()}: IPOPT stopped ({error.status})'), None
+            return 'aborted', convert.plan_result(False, str(error)), None
         if self._stop_requested(goal_handle):
-            return 'canceled', convert.plan_result(False, f'{self._stop_reason()} (the plan '
-                                                   'was complete)')
+            return 'canceled', convert.plan_result(
+                False, f'{self._stop_reason()} (the plan was complete)'), None
         summary = plan.summary()
         success, message = _verdict(plan)
         outcome = 'succeeded' if success else 'aborted'
-        return outcome, convert.plan_result(success, message, summary, plan.profiles)
+        return (outcome, convert.plan_result(success, message, summary, plan.profiles),
+                plan if success else None)
 
     def _reporter(self, goal_handle: Any) -> Callable[[str, Any], bool]:
         """Make the ``on_iteration`` of a goal: feedback per iteration; True once a stop is due."""

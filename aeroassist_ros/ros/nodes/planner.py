@@ -16,7 +16,9 @@ is stopped. This is ``mode: run`` (the default, what a graph run starts).
 
 With ``mode: serve`` it publishes nothing of a scenario and instead serves the planning action
 ``plan_plane_change`` (aeroassist_msgs/action/PlanPlaneChange,
-:class:`~aeroassist_ros.ros.plan_action.PlanActionServer`) until it is stopped: the planner
+:class:`~aeroassist_ros.ros.plan_action.PlanActionServer`) until it is stopped, publishing the
+plan of each goal that succeeded on ``guidance/profile`` and ``guidance/path`` (latched, the
+last one served), as a run publishes its plan: the planner
 settings of an optimal scenario (its ``planner`` section), or of
 ``config/planner/plane_change.yaml`` for the others, with the scenario's vehicle and atmosphere,
 are what a goal's 0 and "" keep. For use outside a run: ``ros2 run aeroassist_ros
@@ -72,8 +74,8 @@ class PlannerNodeConfig(GraphNodeConfig):
     mode: str = param(
         'run', unit='1', choices=('run', 'serve'),
         description="run: publish the scenario's laws or plan once (the graph run); serve: "
-                    'serve the action plan_plane_change until stopped, publishing nothing of '
-                    'the scenario')
+                    'serve the action plan_plane_change until stopped, publishing the plan of '
+                    'each goal that succeeded on guidance/profile and guidance/path')
     planners_kept: int = param(
         2, unit='1', minimum=1, maximum=16,
         description='serve: built planners (CasADi and IPOPT objects) kept for reuse, one per '
@@ -149,11 +151,7 @@ def _run(gn: GraphNode) -> int:
                   'plan_summary': json.dumps(plan.summary(), allow_nan=False, default=float)}
         what = 'planned profiles'
     plan_time = time.perf_counter() - started
-    gn.publisher('guidance/profile')
-    gn.publish('guidance/profile', convert.joint_trajectory_from_profile(profile, stamp_s=0.0))
-    if path is not None:
-        gn.publisher('guidance/path')
-        gn.publish('guidance/path', convert.path_from_positions(*path, stamp_s=0.0))
+    _publish_plan(gn, profile, path)
     samples = len(next(iter(profile.values()))[0])
     message = f'{what} of {scenario.name} published: {", ".join(profile)} ({samples} samples)'
     gn.log.info(message)
@@ -166,6 +164,17 @@ def _run(gn: GraphNode) -> int:
     return EXIT_OK
 
 
+def _publish_plan(gn: GraphNode, profile: dict[str, Any],
+                  path: tuple[np.ndarray, np.ndarray] | None) -> None:
+    """Publish a profile on ``guidance/profile`` and, when given, a path on ``guidance/path``."""
+    for topic in ('guidance/profile', 'guidance/path'):
+        if topic not in gn.published:
+            gn.publisher(topic)
+    gn.publish('guidance/profile', convert.joint_trajectory_from_profile(profile, stamp_s=0.0))
+    if path is not None:
+        gn.publish('guidance/path', convert.path_from_positions(*path, stamp_s=0.0))
+
+
 def _serve(gn: GraphNode, scenario: Any) -> int:
     """``mode: serve``: the action ``plan_plane_change`` until the node is stopped."""
     from ..plan_action import ACTION_NAME, PlanActionServer
@@ -174,8 +183,14 @@ def _serve(gn: GraphNode, scenario: Any) -> int:
     else:
         from ...core.planner.problems.plane_change import load_plane_change_config
         config, source = load_plane_change_config(), 'config/planner/plane_change.yaml'
+    for topic in ('guidance/profile', 'guidance/path'):
+        gn.publisher(topic)  # discoverable before the first plan
+
+    def on_plan(plan: Any) -> None:
+        _publish_plan(gn, plan_profile(plan.profiles), planned_path(plan, DEFAULT_EARTH.radius_m))
+
     server = PlanActionServer(gn, config, scenario.vehicle, scenario.atmosphere,
-                              gn.config.planners_kept)
+                              gn.config.planners_kept, on_plan)
     message = (f'serving {ACTION_NAME} ({source}, vehicle {scenario.vehicle.name}); one goal '
                'at a time')
     gn.log.info(message)
