@@ -39,6 +39,24 @@ def test_not_a_terminal_prints_the_phase_then_a_line_per_period():
     assert rare.getvalue().splitlines() == ['[aeroassist] lockstep']  # none within the period
 
 
+def test_the_graph_run_console_follows_the_sim_time_of_the_dynamics_node():
+    """Not a terminal: the run's own line carries the sim time the node reports, not 0."""
+    from aeroassist_ros.ros.graph.run import _Sink
+    log, stream = io.StringIO(), io.StringIO()
+    with Progress(step_s=0.1, stream=stream, period_s=0.0) as progress:
+        sink = _Sink(log, progress)
+        sink.write('[dynamics] [INFO] t = 95.9 / 1636.8 s (6 %), 958 steps/s, real-time '
+                   'factor 95.8, ETA 16 s\n')
+        sink.write('[dynamics] [INFO] t = 818.4 / 1636.8 s (50 %), 990 steps/s, real-time '
+                   'factor 99.0, ETA 8 s\n')
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == '[aeroassist] lockstep'
+    assert lines[1].startswith('[aeroassist] lockstep, t = 95.9 / 1636.8 s (6 %)'), lines
+    assert lines[2].startswith('[aeroassist] lockstep, t = 818.4 / 1636.8 s (50 %)'), lines
+    assert 'ETA' in lines[2] and 'steps/s' in lines[2]
+    assert log.getvalue().count('[dynamics] [INFO] t = ') == 2  # the node's lines: graph.log
+
+
 def test_a_terminal_draws_a_bar_with_sim_time_rate_and_eta():
     stream = io.StringIO()
     with Progress(step_s=0.1, stream=stream, terminal=True) as progress:

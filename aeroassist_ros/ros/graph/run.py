@@ -245,9 +245,10 @@ class _Sink:
     Where the run's lines go: every line to ``graph.log``; to the console through ``progress``.
 
     The console gets the supervisor's lines, the nodes' warnings, errors and other messages,
-    and the progress: the dynamics node's progress lines drive the bar on a terminal, and
-    elsewhere one of them is printed every :data:`~aeroassist_ros.progress.LINE_PERIOD_S`
-    (the first at once). The nodes' routine INFO lines stay in ``graph.log``.
+    and the progress: the dynamics node's progress lines give the sim time to ``progress``,
+    which draws the bar on a terminal and elsewhere prints its line (sim time, steps/s, ETA)
+    every :data:`~aeroassist_ros.progress.LINE_PERIOD_S`. The nodes' routine INFO lines and
+    their own progress lines stay in ``graph.log``.
     """
 
     def __init__(self, log: IO[str], progress: Any) -> None:
@@ -256,7 +257,6 @@ class _Sink:
         self.lines: list[str] = []
         #: Why graph.log stopped (a full disk), None while it is written.
         self.log_error: OSError | None = None
-        self._last_progress_line = -float('inf')
 
     def write(self, text: str) -> int:
         with self._lock:
@@ -276,13 +276,9 @@ class _Sink:
         if match is not None:
             if progress.phase_name != 'lockstep':
                 progress.phase('lockstep', total_s=float(match.group(2)))
-            if progress.terminal:
-                progress.update(float(match.group(1)))
-                return
-            now = time.monotonic()  # not a terminal: the node's own line, now and then
-            if now - self._last_progress_line >= progress.period_s:
-                self._last_progress_line = now
-                progress.write(line)
+            # The bar (a terminal) or a line every period_s (elsewhere) with the sim time,
+            # steps/s and ETA; graph.log keeps the node's own lines.
+            progress.update(float(match.group(1)))
             return
         if _INFO_LINE.match(line):
             if 'solving the plane change' in line:
