@@ -218,7 +218,9 @@ def read_graph_bag(bag: str | os.PathLike[str], namespace: str = '') -> GraphBag
             if name in vectors and full in counts:
                 vectors[name].typed(reader.topics[full].definition)
         by_topic = {full: name for name, full in topics.items()}
-        for message in reader.messages(wanted):
+        # File order: the steps are ordered by their stamps below, the statuses by their
+        # publication times.
+        for message in reader.messages(wanted, in_order=False):
             name = by_topic[message.topic]
             if name == 'status':
                 _add_status(statuses, message.message, message.publish_time_ns)

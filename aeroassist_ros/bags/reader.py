@@ -274,12 +274,18 @@ class BagReader:
         """
         return [data for key, data in self._metadata_records if name is None or key == name]
 
-    def messages(self, topics: Iterable[str] | None = None, *,
-                 decode: bool = True) -> Iterator[BagMessage]:
-        """Messages in log-time order (ties in file order), optionally only of ``topics``."""
+    def messages(self, topics: Iterable[str] | None = None, *, decode: bool = True,
+                 in_order: bool = True) -> Iterator[BagMessage]:
+        """
+        Messages in log-time order (ties in file order), optionally only of ``topics``.
+
+        ``in_order=False`` gives them in file order instead (the order they were written),
+        which is faster (no merge of the chunks by log time) for a reader that orders them
+        itself, e.g. by their header stamps.
+        """
         wanted = None if topics is None else set(topics)
         decoders: dict[int, Any] = {}
-        for message in self._raw_messages(wanted):
+        for message in self._raw_messages(wanted, in_order):
             channel = self._channels[message.channel_id]
             schema = self._schemas.get(channel.schema_id)
             decoded = None
@@ -298,7 +304,8 @@ class BagReader:
                              sequence=message.sequence, data=bytes(message.data),
                              message=decoded)
 
-    def _raw_messages(self, wanted: set[str] | None) -> Iterator[Message]:
+    def _raw_messages(self, wanted: set[str] | None, in_order: bool = True
+                      ) -> Iterator[Message]:
         if self._recovered is not None:
             for _, _, message in self._recovered:
                 if wanted is None or self._channels[message.channel_id].topic in wanted:
@@ -307,7 +314,7 @@ class BagReader:
         self._file.seek(0)
         reader = SeekingReader(self._file)
         for _, _, message in reader.iter_messages(topics=None if wanted is None else
-                                                  sorted(wanted), log_time_order=True):
+                                                  sorted(wanted), log_time_order=in_order):
             yield message
 
     def read(self, topics: Iterable[str] | None = None, *,

@@ -15,9 +15,9 @@ strictly sequential start. It relays every line the children print, prefixed wit
 The run ends when the ``main`` child exits with code 0 (finished), when any child exits
 otherwise (a failure; the message names the child and its exit code or signal), when a child is
 not ready within ``startup_timeout_s``, or on SIGINT/SIGTERM to the supervisor. Then the
-children are stopped in reverse start order, the recorder(s) last so that everything the others
-published is recorded: SIGINT, then SIGTERM, then SIGKILL, each after ``stop_timeout_s``. The
-exit status of every child is reported.
+nodes are stopped together, then the recorder(s), so that everything the others published is
+recorded: SIGINT, then SIGTERM, then SIGKILL to those still running, each after
+``stop_timeout_s``. The exit status of every child is reported.
 
 Children run in their own session (a Ctrl-C in the terminal reaches only the supervisor, which
 stops them in order) and, on Linux, receive SIGTERM if the supervisor itself dies.
@@ -362,28 +362,37 @@ class Supervisor:
             time.sleep(self.config.poll_period_s)
 
     def _stop_all(self) -> None:
-        order = [c for c in reversed(self._children) if c.spec.role != 'recorder']
-        order += [c for c in reversed(self._children) if c.spec.role == 'recorder']
-        for child in order:
-            self._stop(child)
-            child.join_output(2.0)  # its last lines come before the next child's
+        # The nodes together (each exits in about a second: stopping them one after the other
+        # cost the main job seconds), then the recorder(s), so that everything the nodes
+        # published is recorded.
+        nodes = [c for c in reversed(self._children) if c.spec.role != 'recorder']
+        recorders = [c for c in reversed(self._children) if c.spec.role == 'recorder']
+        for group in (nodes, recorders):
+            self._stop(group)
+            for child in group:
+                child.join_output(2.0)  # its last lines before the next group's
         if self._node is not None:
             self._node.destroy_node()
             self._node = None
 
-    def _stop(self, child: _Child) -> None:
-        child.sample()
+    def _stop(self, children: list[_Child]) -> None:
+        """Stop children together: SIGINT, then SIGTERM, then SIGKILL to those still running."""
+        for child in children:
+            child.sample()
         for signum, how in ((signal.SIGINT, 'SIGINT'), (signal.SIGTERM, 'SIGTERM'),
                             (signal.SIGKILL, 'SIGKILL')):
-            if child.proc.poll() is not None:
+            running = [c for c in children if c.proc.poll() is None]
+            if not running:
                 return
-            child.how = how
-            child.proc.send_signal(signum)
-            try:
-                child.proc.wait(self.config.stop_timeout_s)
-                return
-            except subprocess.TimeoutExpired:
-                self.say(f'{child.spec.name} did not stop after {how}')
+            for child in running:
+                child.how = how
+                child.proc.send_signal(signum)
+            deadline = time.monotonic() + self.config.stop_timeout_s
+            for child in running:
+                try:
+                    child.proc.wait(max(0.0, deadline - time.monotonic()))
+                except subprocess.TimeoutExpired:
+                    self.say(f'{child.spec.name} did not stop after {how}')
 
 
 def load_run(path: str | os.PathLike[str]) -> list[ChildSpec]:
