@@ -426,7 +426,11 @@ class _Launcher:
 
 def _running(launcher, wait_for, sim_time_s=20.0):
     def progressed():
-        for line in launcher.output().splitlines():
+        # The dynamics node's progress lines (about one a second) are in graph.log; the
+        # console has the run's own, every few seconds.
+        log = launcher.out / 'graph.log'
+        text = log.read_text(encoding='utf-8', errors='replace') if log.is_file() else ''
+        for line in text.splitlines():
             if line.startswith('[dynamics] [INFO] t = '):
                 if float(line.split('t = ')[1].split()[0]) >= sim_time_s:
                     return True

@@ -167,11 +167,12 @@ def _run(gn: GraphNode) -> int:
 def _publish_plan(gn: GraphNode, profile: dict[str, Any],
                   path: tuple[np.ndarray, np.ndarray] | None) -> None:
     """Publish a profile on ``guidance/profile`` and, when given, a path on ``guidance/path``."""
-    for topic in ('guidance/profile', 'guidance/path'):
-        if topic not in gn.published:
-            gn.publisher(topic)
+    if 'guidance/profile' not in gn.published:
+        gn.publisher('guidance/profile')
     gn.publish('guidance/profile', convert.joint_trajectory_from_profile(profile, stamp_s=0.0))
-    if path is not None:
+    if path is not None:  # no path topic at all for the prescribed laws of cases 1 to 3
+        if 'guidance/path' not in gn.published:
+            gn.publisher('guidance/path')
         gn.publish('guidance/path', convert.path_from_positions(*path, stamp_s=0.0))
 
 
