@@ -152,7 +152,9 @@ def test_a_full_disk_at_the_end_of_a_core_only_run_is_one_line(tmp_path, monkeyp
     """The run is done but its files do not fit: exit 1, the file and the reason, no traceback."""
     import errno
     from aeroassist_ros import cli
-    from aeroassist_ros.core.mission import histories
+    # runner binds write_histories by name when first imported: import it before the patch,
+    # or a later test's run_scenario would still write through the patched function.
+    from aeroassist_ros.core.mission import histories, runner  # noqa: F401
 
     def full(path, histories):
         Path(path).write_bytes(b'PK')  # what a full disk leaves of the file
