@@ -20,10 +20,10 @@ from typing import Any
 __version__ = '0.1.0'
 
 #: Names of :mod:`aeroassist_ros.api` available here (imported on first use).
-API_NAMES = ('AnalysisError', 'ConfigError', 'InverseError', 'Plan', 'PlaneChangeUnreachable',
-             'PlannerError', 'Run', 'change_scenario', 'change_vehicle', 'list_scenarios',
-             'load_plan', 'load_run', 'load_scenario', 'load_vehicle', 'plan',
-             'planner_settings', 'run')
+API_NAMES = ('AnalysisError', 'Campaign', 'ConfigError', 'InverseError', 'Plan',
+             'PlaneChangeUnreachable', 'PlannerError', 'Run', 'campaign', 'change_scenario',
+             'change_vehicle', 'list_scenarios', 'load_campaign', 'load_plan', 'load_run',
+             'load_scenario', 'load_vehicle', 'plan', 'planner_settings', 'run')
 
 
 def __getattr__(name: str) -> Any:

@@ -18,14 +18,20 @@ What the ``aeroassist`` command does, for a script or a notebook::
 
     again = api.load_run('out/case1')       # a run directory or a bag: the same Run
 
+    mc = api.campaign('case1', runs=20, out_dir='out/campaign_case1', seed=1, workers=2)
+    mc.success_probability, mc.success_interval    # with its Wilson 95 % interval
+    mc.percentiles['propellant_fraction'], mc.table['truth.density_scale']
+    mc.figures()                            # histograms, fan, orbit errors: stem -> Figure
+
 Changes are Python values, given as nested mappings or keyword sections (``inverse={'step_s':
 0.05}``) or as dotted keys (``changes={'inverse.step_s': 0.05}``); they are validated by the
 declarations of :mod:`aeroassist_ros.core.config.params`, exactly as ``--set`` is. Errors are the
 command's: :class:`ConfigError` for a bad input (the command's exit code 2),
 :class:`PlaneChangeUnreachable` and :class:`PlannerError` when no plan is found (exit 3),
 :class:`InverseError` when a step of the inverse simulation fails, :class:`AnalysisError` for
-a run or bag that cannot be read or drawn. ``aeroassist run --core-only`` and ``aeroassist plan``
-are thin layers over :func:`run` and :func:`plan`.
+a run or bag that cannot be read or drawn. ``aeroassist run --core-only``, ``aeroassist plan``
+and ``aeroassist campaign`` are thin layers over :func:`run`, :func:`plan` and
+:func:`campaign`.
 
 Layer: above ``core``, ``bags`` and ``analysis``; it never imports ``ros`` (the node graph is
 ``aeroassist run`` without ``--core-only``), and importing it imports no ROS module.
@@ -47,6 +53,7 @@ import numpy as np
 from .analysis.series import AnalysisError, Series
 from .core.config.params import ConfigError, dotted_keys, format_assignments
 from .core.inverse.base import InverseError
+from .core.mission.campaign import CampaignConfig
 from .core.mission.scenarios import list_scenarios, Scenario
 from .core.models.vehicle import Vehicle
 from .core.planner.problems.plane_change import (Impulse, PlaneChangeConfig, PlaneChangeResult,
@@ -54,10 +61,11 @@ from .core.planner.problems.plane_change import (Impulse, PlaneChangeConfig, Pla
                                                  ReintegrationCheck, ThrustArc)
 from .core.planner.solve import IterationReport, PlannerError
 
-__all__ = ['AnalysisError', 'ConfigError', 'DEFAULT_SCENARIO', 'DEFAULT_VEHICLE', 'InverseError',
-           'IterationReport', 'Plan', 'PlaneChangeUnreachable', 'PlannerError', 'Run', 'Scenario',
-           'Series', 'Vehicle', 'change_scenario', 'change_vehicle', 'list_scenarios', 'load_plan',
-           'load_run', 'load_scenario', 'load_vehicle', 'plan', 'planner_settings', 'run']
+__all__ = ['AnalysisError', 'Campaign', 'CampaignConfig', 'ConfigError', 'DEFAULT_SCENARIO',
+           'DEFAULT_VEHICLE', 'InverseError', 'IterationReport', 'Plan', 'PlaneChangeUnreachable',
+           'PlannerError', 'Run', 'Scenario', 'Series', 'Vehicle', 'campaign', 'change_scenario',
+           'change_vehicle', 'list_scenarios', 'load_campaign', 'load_plan', 'load_run',
+           'load_scenario', 'load_vehicle', 'plan', 'planner_settings', 'run']
 
 #: Scenario of :func:`run` without one (the main job, as ``aeroassist run``).
 DEFAULT_SCENARIO = 'optimal_10deg'
@@ -541,3 +549,242 @@ def load_run(path: str | os.PathLike[str], prefer: str = 'histories') -> Run:
     scenario = data.scenario_config()
     return Run(data.summary, data.histories, scenario, None, data.source,
                tuple(data.read_warnings), data)
+
+
+# -- campaigns ----------------------------------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class Campaign:
+    """
+    A Monte Carlo campaign: its runs table, its statistics, and its figures on demand.
+
+    Made by :func:`campaign` (which runs, or resumes, the campaign into its folder) or read by
+    :func:`load_campaign` from a folder of ``aeroassist campaign``; both read the folder's
+    files, so the two are equal for the same inputs.
+
+    Attributes
+    ----------
+    settings
+        What ``campaign_settings.json`` holds: ``campaign`` (the campaign file: scenario,
+        fixed ``overrides``, ``dispersions`` each with its distribution and unit, ``seeded``
+        keys, ``success`` criteria, ``timeout_s`` [s]) and the campaign ``seed``.
+    records
+        One record per run recorded in the folder, failed ones included, by index
+        (:func:`~aeroassist_ros.core.mission.campaign.run_one`): ``index``, ``sampled`` (the
+        dispersed values, each in its key's unit), ``status`` (``ok`` or ``failed``),
+        ``reason`` (why it failed), ``outcome`` (final orbit errors [m, deg], eccentricity [1],
+        propellant fraction m_p / m_i [1], peak heat rate [W/cm^2] and wall temperature [K],
+        their margins, ``success``), ``wall_time_s`` [s], and ``fan`` (decimated time [s],
+        altitude [m] and Delta i [rad], for the figures).
+    statistics
+        The statistics of ``campaign.json``
+        (:func:`~aeroassist_ros.core.mission.campaign.campaign_statistics`): ``runs``,
+        ``finished``, ``failed``, ``successes``, ``success_probability`` and its Wilson 95 %
+        interval ``success_probability_95``, ``failures`` (reason by index), ``percentiles``
+        (p5, p50, p95, min, max of every outcome figure over the finished runs, in the
+        figure's unit), ``run_wall_time_s``.
+    source
+        The campaign folder.
+
+    """
+
+    settings: dict[str, Any]
+    records: tuple[dict[str, Any], ...]
+    statistics: dict[str, Any]
+    source: Path
+
+    @property
+    def name(self) -> str:
+        """Return the campaign's name (the stem of its file)."""
+        return str(self.settings['campaign']['name'])
+
+    @property
+    def scenario(self) -> str:
+        """Return the scenario every run flies."""
+        return str(self.settings['campaign']['scenario'])
+
+    @property
+    def seed(self) -> int:
+        """Return the campaign seed (run ``i`` draws from ``SeedSequence([seed, i])``)."""
+        return int(self.settings['seed'])
+
+    @property
+    def success_probability(self) -> float:
+        """Successes over runs [1] (a failed run counts as unsuccessful); NaN without runs."""
+        return float(self.statistics['success_probability'])
+
+    @property
+    def success_interval(self) -> tuple[float, float]:
+        """Return the Wilson 95 % interval of the success probability [1]."""
+        low, high = self.statistics['success_probability_95']
+        return float(low), float(high)
+
+    @property
+    def percentiles(self) -> dict[str, dict[str, float]]:
+        """Return p5, p50, p95, min and max of each outcome figure, in its unit (finished runs)."""
+        return dict(self.statistics['percentiles'])
+
+    @property
+    def failures(self) -> dict[int, str]:
+        """Return the reason each failed run failed, by run index."""
+        return {int(index): reason for index, reason in self.statistics['failures'].items()}
+
+    @functools.cached_property
+    def table(self) -> dict[str, list[Any]]:
+        """
+        Return the table of runs, column by column: the columns of ``runs.csv``.
+
+        ``index``, ``status``, every sampled key (in its unit), every outcome figure (SI
+        unless the name says otherwise), ``wall_time_s`` [s], ``reason``; one value per run
+        in index order, ``''`` where a run has none (a failed run's outcome).
+        ``pandas.DataFrame(campaign.table)`` is the table as a data frame.
+        """
+        from .analysis.campaign import campaign_table
+        header, rows = campaign_table(self.records)
+        return {column: [row[k] for row in rows] for k, column in enumerate(header)}
+
+    def figures(self, style: Any = None) -> dict[str, Any]:
+        """
+        Draw the campaign's figures: file stem -> Figure (those ``aeroassist campaign`` writes).
+
+        ``campaign_histograms`` (propellant, peak wall temperature and heat rate against the
+        limits, final radius errors), ``campaign_fan`` (altitude and Delta i of every run
+        against time) and, for an optimal scenario, ``campaign_orbit_errors``.
+        """
+        from .analysis.campaign import campaign_figures, campaign_limits
+        from .analysis.figures import DEFAULT_STYLE
+        return campaign_figures(self.records, campaign_limits(self.settings),
+                                style or DEFAULT_STYLE)
+
+    def report(self, formats: Sequence[str] = ('png',), figures: bool = True) -> Path:
+        """
+        Write the folder's ``runs.csv``, ``campaign.json``, figures and ``report.md`` again.
+
+        What ``aeroassist analyze DIR`` does for a campaign folder; returns ``report.md``.
+        """
+        from .analysis.campaign import write_campaign_results
+        return write_campaign_results(self.source, formats, figures,
+                                      command=f'aeroassist analyze {self.source}')
+
+
+#: Called as ``progress(done, total, record)``: once when the runs start (``record`` None,
+#: ``done`` the runs kept from an earlier start), then after every run with its record.
+CampaignProgress = Callable[[int, int, dict[str, Any] | None], Any] | None
+
+
+def _whole_number(name: str, value: Any, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise ConfigError(f'{name}: expected a whole number, got {value!r}')
+    if value < minimum:
+        raise ConfigError(f'{name}: must be at least {minimum}, got {value}')
+    return int(value)
+
+
+def campaign(name: str | os.PathLike[str] | CampaignConfig, runs: int,
+             out_dir: str | os.PathLike[str], *, seed: int = 0, workers: int | None = None,
+             scheduler: str | None = None, progress: CampaignProgress = None,
+             formats: Sequence[str] = ('png',), figures: bool = True,
+             command: str | None = None) -> Campaign:
+    """
+    Run (or resume) a Monte Carlo campaign on Dask (``aeroassist campaign``); return its results.
+
+    Each run flies the campaign's scenario through the core in a world drawn from its
+    dispersions (:mod:`aeroassist_ros.core.mission.campaign`); then the folder's table,
+    statistics, figures and report are written (:mod:`aeroassist_ros.analysis.campaign`).
+    ``aeroassist campaign`` is a thin layer over this function.
+
+    Parameters
+    ----------
+    name
+        The campaign file: a name in ``config/campaigns/`` or a YAML path, or a loaded
+        :class:`~aeroassist_ros.core.mission.campaign.CampaignConfig`.
+    runs
+        Number of runs, indices 0 .. runs - 1 (>= 1).
+    out_dir
+        The campaign folder (``--out``): ``runs/`` (one record per run, written as each run
+        ends), ``runs.csv``, ``campaign.json``, ``figures/``, ``report.md``. Runs already
+        recorded there by the same campaign and seed are kept and not run again.
+    seed
+        Campaign seed (>= 0): run ``i`` draws its values from ``SeedSequence([seed, i])``
+        alone, whatever the workers.
+    workers
+        Single-threaded worker processes of a local cluster on 127.0.0.1 (>= 1; default 2).
+    scheduler
+        Address of an existing Dask scheduler instead (``tcp://host:8786``; e.g. one of
+        ``dask-jobqueue`` on SLURM or PBS); not with ``workers``.
+    progress
+        Called as ``progress(done, total, record)`` [runs]: once before the runs start
+        (``record`` None, ``done`` the runs kept in the folder), then as each run ends.
+    formats, figures
+        Figure file formats (``('png', 'svg')``); ``figures=False`` writes none.
+    command
+        The command line ``report.md`` names as its origin; None: the equivalent
+        ``aeroassist campaign`` command (none for a ``CampaignConfig``).
+
+    Returns
+    -------
+    Campaign
+        The folder's runs and statistics (equal to :func:`load_campaign` of ``out_dir``).
+
+    Raises
+    ------
+    ConfigError
+        A bad argument, an unknown or invalid campaign file (a dispersed key its scenario does
+        not have), an output folder that cannot be written, or a folder that holds a campaign
+        with other settings; the message names it, as the command's (exit code 2).
+    KeyboardInterrupt
+        Interrupted: the finished runs stay in ``out_dir/runs`` (call again to finish).
+
+    """
+    from .analysis.campaign import write_campaign_results
+    from .core.config.resources import writable_directory
+    from .core.mission.campaign import load_campaign as load_file, read_runs, run_campaign
+    runs = _whole_number('runs (--runs)', runs, 1)
+    seed = _whole_number('seed (--seed)', seed, 0)
+    if scheduler is not None and workers is not None:
+        raise ConfigError('workers (--workers) and scheduler (--scheduler): give one of them, '
+                          'a local cluster or an existing scheduler')
+    if scheduler is not None and not str(scheduler).strip():
+        raise ConfigError('scheduler (--scheduler): expected an address, got an empty one')
+    workers = 2 if workers is None else _whole_number('workers (--workers)', workers, 1)
+    formats = tuple(formats)
+    unknown = [f for f in formats if f not in ('png', 'svg', 'pdf')]
+    if unknown or (figures and not formats):
+        raise ConfigError(f'formats (--formats): {list(formats)!r}: use png, svg and/or pdf')
+    config = name if isinstance(name, CampaignConfig) else load_file(os.fspath(name))
+    out = writable_directory(out_dir)
+    if command is None:
+        command = '' if isinstance(name, CampaignConfig) else (
+            f'aeroassist campaign {os.fspath(name)} --runs {runs} --seed {seed} '
+            + (f'--scheduler {scheduler}' if scheduler else f'--workers {workers}')
+            + f' --out {os.fspath(out_dir)}')
+    if progress is not None:
+        progress(len([r for r in read_runs(out) if r['index'] < runs]), runs, None)
+    run_campaign(config, runs, seed, out, workers=workers, scheduler=scheduler,
+                 on_record=(None if progress is None else
+                            lambda record, done, total: progress(done, total, record)))
+    write_campaign_results(out, formats, figures, command=command)
+    return load_campaign(out)
+
+
+def load_campaign(path: str | os.PathLike[str]) -> Campaign:
+    """
+    Read a campaign folder (of ``aeroassist campaign`` or :func:`campaign`) into a Campaign.
+
+    The statistics are computed from the run records found (the same as ``campaign.json``
+    when the folder is complete).
+
+    Raises
+    ------
+    AnalysisError
+        ``path`` is not a campaign folder (it has no ``campaign_settings.json``).
+
+    """
+    from .analysis.campaign import is_campaign_dir
+    from .core.mission.campaign import campaign_statistics, read_runs
+    folder = Path(path)
+    if not is_campaign_dir(folder):
+        raise AnalysisError(f'{folder}: not a campaign folder (no campaign_settings.json)')
+    settings = json.loads((folder / 'campaign_settings.json').read_text(encoding='utf-8'))
+    records = tuple(read_runs(folder))
+    return Campaign(settings, records, campaign_statistics(records), folder)

@@ -4,12 +4,14 @@
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 from pathlib import Path
 import subprocess
 import sys
 
+from aeroassist_ros import api, cli
 from aeroassist_ros.analysis.campaign import write_campaign_results
 from aeroassist_ros.core.config.params import ConfigError
 from aeroassist_ros.core.mission.campaign import (campaign_statistics, load_campaign, read_runs,
@@ -31,6 +33,7 @@ dispersions:
   truth.lift_scale: {{distribution: uniform, low: 0.97, high: 1.03, unit: '1'}}
   truth.drag_scale: {{distribution: normal, mean: 1.0, sigma: 0.02, unit: '1'}}
   truth.density_perturbation.sigma: {{distribution: uniform, low: 0.0, high: 0.03, unit: '1'}}
+  truth.thrust_misalignment.yaw_deg: {{distribution: normal, mean: 0.0, sigma: 0.2, unit: deg}}
 seeded: [truth.density_perturbation.seed]
 success: {{heating_limits: false}}
 timeout_s: {timeout}
@@ -46,6 +49,20 @@ def _campaign(tmp_path, duration=0.5, timeout=600.0, name='short'):
 def _without_times(records):
     varying = ('wall_time_s', 'worker_pid', 'worker_peak_rss_MB')
     return [{k: v for k, v in r.items() if k not in varying} for r in records]
+
+
+def _without_wall_times(result):
+    """A campaign result's settings, records, statistics and table, without wall times."""
+    stats = {k: v for k, v in result.statistics.items() if k != 'run_wall_time_s'}
+    table = {k: v for k, v in result.table.items() if k != 'wall_time_s'}
+    return result.settings, _without_times(result.records), stats, table
+
+
+def _cli_error(capsys, *argv):
+    code = cli.main(list(argv))
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1, (code, err)
+    return err[0]
 
 
 def test_the_draws_depend_on_the_seed_and_the_index_alone(tmp_path):
@@ -82,6 +99,17 @@ def test_a_bad_campaign_file_is_refused_by_name(tmp_path):
     path.write_text('scenario: case1\nrunz: 3\n', encoding='utf-8')
     with pytest.raises(ConfigError, match='runz'):
         load_campaign(str(path))
+
+
+def test_the_shipped_campaign_files_load_and_name_their_units():
+    for name in ('case1', 'optimal_10deg'):
+        config = load_campaign(name)
+        assert config.name == name and config.dispersions
+        assert all(d.unit for d in config.dispersions.values()), name
+    dispersions = load_campaign('optimal_10deg').dispersions
+    for axis in ('pitch_deg', 'yaw_deg'):
+        misalignment = dispersions[f'truth.thrust_misalignment.{axis}']
+        assert misalignment.unit == 'deg' and 0.0 < misalignment.sigma <= 0.25
 
 
 def test_wilson_interval_against_the_published_example():
@@ -207,3 +235,72 @@ def test_ctrl_c_stops_a_campaign_that_the_same_command_then_finishes(tmp_path):
     assert done.returncode == 0, done.stdout + done.stderr
     assert len(read_runs(out)) == 12
     assert {name: (out / 'runs' / name).read_bytes() for name in kept} == kept
+
+
+def test_the_api_campaign_equals_the_commands(tmp_path):
+    """api.campaign and ``aeroassist campaign`` for the same inputs: the same runs and numbers."""
+    _campaign(tmp_path, name='api')
+    path = str(tmp_path / 'api.yaml')
+    seen = []
+    result = api.campaign(path, 2, tmp_path / 'api', seed=4, workers=1,
+                          progress=lambda done, total, record: seen.append(
+                              (done, total, None if record is None else record['index'])))
+    assert cli.main(['campaign', path, '--runs', '2', '--seed', '4', '--workers', '1',
+                     '--out', str(tmp_path / 'cli'), '--quiet']) == 0
+    assert _without_wall_times(result) == _without_wall_times(api.load_campaign(tmp_path / 'cli'))
+    assert result == api.load_campaign(tmp_path / 'api')
+    assert seen[0] == (0, 2, None) and sorted(seen[1:]) == [(1, 2, 0), (2, 2, 1)]
+    # What the two wrote: the same table and statistics.
+    for folder in ('api', 'cli'):
+        stats = json.loads((tmp_path / folder / 'campaign.json').read_text())['statistics']
+        stats.pop('run_wall_time_s')
+        assert stats == _without_wall_times(result)[2], folder
+    tables = []
+    for folder in ('api', 'cli'):
+        with (tmp_path / folder / 'runs.csv').open(newline='', encoding='utf-8') as stream:
+            rows = list(csv.reader(stream))
+        wall = rows[0].index('wall_time_s')
+        tables.append([row[:wall] + row[wall + 1:] for row in rows])
+    assert tables[0] == tables[1] and len(tables[0]) == 3
+    # The result object: statistics, the table by column, figures on demand.
+    assert result.name == 'api' and result.scenario == 'case1' and result.seed == 4
+    assert result.success_probability == 1.0 and result.failures == {}
+    assert result.success_interval == pytest.approx(wilson_interval(2, 2))
+    assert result.table['index'] == [0, 1]
+    key = 'truth.thrust_misalignment.yaw_deg'
+    assert result.table[key] == [sample_overrides(load_campaign(path), 4, i)[key]
+                                 for i in range(2)]
+    assert {'propellant_fraction', 'max_heat_rate_W_cm2'} <= set(result.percentiles)
+    assert set(result.figures()) == {'campaign_histograms', 'campaign_fan'}
+    assert sorted(p.name for p in (tmp_path / 'api' / 'figures').iterdir()) == \
+        ['campaign_fan.png', 'campaign_histograms.png']
+    report = (tmp_path / 'api' / 'report.md').read_text(encoding='utf-8')
+    assert f'`aeroassist campaign {path} --runs 2 --seed 4 --workers 1 --out' in report
+    with pytest.raises(api.AnalysisError, match='not a campaign folder'):
+        api.load_campaign(tmp_path / 'nowhere')
+
+
+def test_a_bad_campaign_argument_raises_the_commands_error(tmp_path, capsys):
+    _campaign(tmp_path, name='bad')
+    path = str(tmp_path / 'bad.yaml')
+    out = str(tmp_path / 'out')
+    for arguments, changes, argv in (
+            ((path, 0, out), {}, ['--runs', '0']),
+            ((path, 1, out), {'workers': 0}, ['--runs', '1', '--workers', '0']),
+            ((path, 1, out), {'seed': -1}, ['--runs', '1', '--seed', '-1']),
+            ((path, 1, out), {'formats': ('jpg',)}, ['--runs', '1', '--formats', 'jpg'])):
+        with pytest.raises(api.ConfigError) as info:
+            api.campaign(*arguments, **changes)
+        line = _cli_error(capsys, 'campaign', path, *argv, '--out', out)
+        assert line == f'aeroassist campaign: {info.value}'
+    assert 'runs (--runs): must be at least 1' in str(
+        pytest.raises(api.ConfigError, api.campaign, path, 0, out).value)
+    with pytest.raises(api.ConfigError) as info:
+        api.campaign('no_such_campaign', 1, out)
+    line = _cli_error(capsys, 'campaign', 'no_such_campaign', '--runs', '1', '--out', out)
+    assert line == f'aeroassist campaign: {info.value}' and 'no_such_campaign' in line
+    with pytest.raises(api.ConfigError, match='give one of them'):
+        api.campaign(path, 1, out, workers=2, scheduler='tcp://127.0.0.1:8786')
+    with pytest.raises(api.ConfigError, match='whole number'):
+        api.campaign(path, 2.5, out)
+    assert not (tmp_path / 'out').exists()  # refused before anything was written

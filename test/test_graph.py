@@ -41,7 +41,8 @@ SHORT = 'inverse.duration_s=20'
 TRUTH = ['truth.density_scale=1.1', 'truth.density_perturbation.sigma=0.05',
          'truth.lift_scale=0.97', 'truth.drag_scale=1.02', 'truth.specific_impulse_scale=0.98',
          'truth.mass_error_kg=20', 'truth.initial_state_errors.speed_m_s=0.5',
-         'truth.initial_state_errors.heading_deg=0.01']
+         'truth.initial_state_errors.heading_deg=0.01', 'truth.thrust_misalignment.pitch_deg=0.2',
+         'truth.thrust_misalignment.yaw_deg=-0.1']
 DT_NS = 100_000_000
 STEPS = 200
 #: Topics published once per step (and once more for the final state, for the dynamics').

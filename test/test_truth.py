@@ -8,6 +8,8 @@ import math
 
 from aeroassist_ros.core.config.params import ConfigError
 from aeroassist_ros.core.dynamics.common import lift_drag_coefficients
+from aeroassist_ros.core.dynamics.rigid_body import rigid_body_loads, RigidBodyModel
+from aeroassist_ros.core.earth.attitude import dcm_from_quaternion
 from aeroassist_ros.core.inverse.run import StepIntegrator, trimmed_engine
 from aeroassist_ros.core.mission.model import build_model, surface_limits
 from aeroassist_ros.core.mission.scenarios import load_scenario
@@ -74,6 +76,8 @@ def test_bad_perturbation_settings_are_refused_by_name():
         TruthModel.from_mapping({'lift_scale': -1.0})
     with pytest.raises(ConfigError, match='density_perturbation'):
         TruthModel.from_mapping({'density_perturbation': {'sigmaa': 0.1}})
+    with pytest.raises(ConfigError, match='thrust_misalignment.pitch_deg'):
+        TruthModel.from_mapping({'thrust_misalignment': {'pitch_deg': 20.0}})
 
 
 def test_scaled_aerodynamics_scales_lift_and_drag_and_keeps_the_rest(case1):
@@ -159,3 +163,56 @@ def test_the_truth_changes_the_flown_world_not_the_controls_of_the_first_step(tm
     # The denser world needs more thrust to hold the speed (case 1 tracks a constant V).
     assert denser['control/thrust'][-1] > nominal['control/thrust'][-1]
     assert np.all(denser['state/dynamic_pressure'][1:] > nominal['state/dynamic_pressure'][1:])
+
+
+def _rhs(model, x, u):
+    return np.asarray(model.rhs(x, u), dtype=float).ravel()
+
+
+def test_a_thrust_misalignment_turns_the_thrust_by_the_declared_angles(case1):
+    """d_B = R_z(yaw) R_y(pitch) x_B exactly; the force follows it, the moment is the nominal's."""
+    scenario, model, x0, u0 = case1
+    truth = TruthModel.from_mapping({'thrust_misalignment': {'pitch_deg': 0.2,
+                                                             'yaw_deg': -0.15}})
+    truth_model = build_truth_model(truth, scenario.vehicle, scenario.atmosphere, model)
+    assert model.thrust_direction_B is None
+    pitch, yaw = math.radians(0.2), math.radians(-0.15)
+    r_y = np.array([[math.cos(pitch), 0.0, math.sin(pitch)], [0.0, 1.0, 0.0],
+                    [-math.sin(pitch), 0.0, math.cos(pitch)]])
+    r_z = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0],
+                    [0.0, 0.0, 1.0]])
+    expected = r_z @ (r_y @ np.array([1.0, 0.0, 0.0]))
+    np.testing.assert_array_equal(np.array(truth_model.thrust_direction_B), expected)
+    assert expected[2] < 0.0 and expected[1] < 0.0  # pitch up (-z_B), yaw left (-y_B)
+    # The thrust force in body axes: m (a(T) - a(0)) turned into body axes is T d_B.
+    thrust = 20_000.0
+    u, coasting = np.array([thrust, *u0[1:]]), np.array([0.0, *u0[1:]])
+    dcm_be = np.asarray(dcm_from_quaternion(x0[6:10]), dtype=float)
+    for flown, direction in ((model, np.array([1.0, 0.0, 0.0])), (truth_model, expected)):
+        force_b = dcm_be @ (_rhs(flown, x0, u)[3:6] - _rhs(flown, x0, coasting)[3:6]) * x0[13]
+        np.testing.assert_allclose(force_b, thrust * direction, rtol=0.0, atol=1e-6)
+    # Through the c.g.: no thrust moment, so the attitude equations and the mass flow are the
+    # nominal world's bit for bit (the mass flow is the commanded thrust's).
+    np.testing.assert_array_equal(_rhs(truth_model, x0, u)[6:14], _rhs(model, x0, u)[6:14])
+    r_e, v_e = x0[0:3], x0[3:6]
+    moments = [rigid_body_loads(r_e, v_e, dcm_be, x0[13], u, model.aerodynamics,
+                                model.atmosphere, thrust_direction_B=d)[1]
+               for d in (None, truth_model.thrust_direction_B)]
+    np.testing.assert_array_equal(moments[1], moments[0])
+    with pytest.raises(ValueError, match='unit vector'):
+        RigidBodyModel(model.mass_properties, model.propulsion, thrust_direction_B=(1.0, 0.1, 0))
+
+
+def test_a_zero_thrust_misalignment_flies_the_nominal_world_bit_for_bit(case1):
+    scenario, model, x0, u0 = case1
+    zero = ['truth.thrust_misalignment.pitch_deg=0.0', 'truth.thrust_misalignment.yaw_deg=0.0']
+    assert world_of(load_scenario('case1', zero), model) == (model, None)
+    # With another error the truth is rebuilt, its thrust still exactly (T, 0, 0).
+    u = np.array([20_000.0, *u0[1:]])
+    rates = []
+    for changes in (['truth.lift_scale=0.97'], ['truth.lift_scale=0.97', *zero],
+                    ['truth.lift_scale=0.97', 'truth.thrust_misalignment.yaw_deg=0.1']):
+        truth_model, _ = world_of(load_scenario('case1', changes), model)
+        rates.append(_rhs(truth_model, x0, u))
+    np.testing.assert_array_equal(rates[1], rates[0])
+    assert not np.array_equal(rates[2][3:6], rates[0][3:6])

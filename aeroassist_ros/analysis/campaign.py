@@ -31,13 +31,17 @@ import os
 from pathlib import Path
 from typing import Any
 
+import matplotlib
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 import numpy as np
 
 from .comparison import markdown_table
-from .figures.style import DEFAULT_STYLE, rc_params, save_figure
+from .figures.style import DEFAULT_STYLE, FigureStyle, rc_params, save_figure
 from ..core.mission.campaign import campaign_statistics, read_runs
 
-__all__ = ['is_campaign_dir', 'write_campaign_results']
+__all__ = ['campaign_figures', 'campaign_limits', 'campaign_table', 'is_campaign_dir',
+           'write_campaign_results']
 
 
 def is_campaign_dir(path: str | os.PathLike[str]) -> bool:
@@ -45,7 +49,14 @@ def is_campaign_dir(path: str | os.PathLike[str]) -> bool:
     return (Path(path) / 'campaign_settings.json').is_file()
 
 
-def _table(records: Sequence[Mapping[str, Any]]) -> tuple[list[str], list[list[Any]]]:
+def campaign_table(records: Sequence[Mapping[str, Any]]) -> tuple[list[str], list[list[Any]]]:
+    """
+    Return the table of runs of ``runs.csv``: (header, rows), one row per record in its order.
+
+    Columns: ``index``, ``status``, every sampled key (its scenario key, in the key's unit),
+    every outcome figure (SI unless the name says otherwise), ``wall_time_s`` and ``reason``;
+    a value a run does not have (a failed run's outcome) is ``''``.
+    """
     sampled = sorted({k for r in records for k in r.get('sampled', {})})
     outcome = sorted({k for r in records for k in r.get('outcome', {})})
     header = ['index', 'status', *sampled, *outcome, 'wall_time_s', 'reason']
@@ -58,19 +69,32 @@ def _table(records: Sequence[Mapping[str, Any]]) -> tuple[list[str], list[list[A
     return header, rows
 
 
-def _figures(records: Sequence[Mapping[str, Any]], limits: Mapping[str, float], out: Path,
-             formats: Sequence[str]) -> list[Path]:
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+def _new_figure(width_in: float, height_in: float, style: FigureStyle) -> Figure:
+    fig = Figure(figsize=(width_in, height_in), dpi=style.dpi, layout='tight')
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def campaign_figures(records: Sequence[Mapping[str, Any]], limits: Mapping[str, float],
+                     style: FigureStyle = DEFAULT_STYLE) -> dict[str, Figure]:
+    """
+    Draw the figures of a campaign's records: file stem -> Figure (built without pyplot).
+
+    ``campaign_histograms``: propellant, peak wall temperature and heat rate (with the limits
+    of ``limits``: ``wall_temperature_K`` [K], ``heat_rate_W_cm2`` [W/cm^2], from
+    :func:`campaign_limits`) and the final radius errors; ``campaign_fan``: altitude and
+    Delta i of every finished run against time (blue: success, red: not);
+    ``campaign_orbit_errors``: final radius error against inclination error, re-planned and
+    open loop (optimal scenarios only). No figure without a finished run.
+    """
     finished = [r for r in records if r.get('status') == 'ok']
     if not finished:
-        return []
+        return {}
 
     def values(key: str) -> np.ndarray:
         return np.array([r['outcome'][key] for r in finished if key in r['outcome']], float)
-    paths: list[Path] = []
-    with matplotlib.rc_context(rc_params(DEFAULT_STYLE)):
+    figures: dict[str, Figure] = {}
+    with matplotlib.rc_context(rc_params(style)):
         panels = [('propellant_fraction', 'm_p / m_i (whole manoeuvre)', None),
                   ('max_wall_temperature_K', 'peak wall temperature [K]',
                    limits.get('wall_temperature_K')),
@@ -79,8 +103,8 @@ def _figures(records: Sequence[Mapping[str, Any]], limits: Mapping[str, float], 
                   ('radius_error_m', 'final radius error, re-planned [km]', None),
                   ('open_loop_radius_error_m', 'final radius error, open loop [km]', None)]
         panels = [p for p in panels if values(p[0]).size]
-        fig, axes = plt.subplots(1, len(panels), figsize=(3.2 * len(panels), 3.0),
-                                 squeeze=False)
+        fig = _new_figure(3.2 * len(panels), 3.0, style)
+        axes = fig.subplots(1, len(panels), squeeze=False)
         for ax, (key, label, limit) in zip(axes[0], panels):
             data = values(key) / (1e3 if key.endswith('radius_error_m') else 1.0)
             ax.hist(data, bins=min(30, max(5, data.size // 5)), color='tab:blue', alpha=0.8)
@@ -90,11 +114,10 @@ def _figures(records: Sequence[Mapping[str, Any]], limits: Mapping[str, float], 
             ax.set_xlabel(label)
         axes[0][0].set_ylabel('runs')
         fig.suptitle(f'{len(finished)} runs')
-        fig.tight_layout()
-        paths += save_figure(fig, out, 'campaign_histograms', formats)
-        plt.close(fig)
+        figures['campaign_histograms'] = fig
 
-        fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.0, 5.5), sharex=True)
+        fig = _new_figure(7.0, 5.5, style)
+        top, bottom = fig.subplots(2, 1, sharex=True)
         for r in finished:
             fan = r.get('fan') or {}
             if not fan.get('t_s'):
@@ -108,12 +131,11 @@ def _figures(records: Sequence[Mapping[str, Any]], limits: Mapping[str, float], 
         bottom.set_ylabel('Delta i [deg]')
         bottom.set_xlabel('time [s]')
         top.set_title('every run (blue: success, red: not)')
-        fig.tight_layout()
-        paths += save_figure(fig, out, 'campaign_fan', formats)
-        plt.close(fig)
+        figures['campaign_fan'] = fig
 
         if values('radius_error_m').size:
-            fig, ax = plt.subplots(figsize=(5.5, 4.0))
+            fig = _new_figure(5.5, 4.0, style)
+            ax = fig.subplots()
             for prefix, label, marker in (('', 're-planned circularization', 'o'),
                                           ('open_loop_', 'planned impulse (open loop)', 'x')):
                 ax.scatter(values(f'{prefix}inclination_error_deg'),
@@ -122,13 +144,18 @@ def _figures(records: Sequence[Mapping[str, Any]], limits: Mapping[str, float], 
             ax.set_xlabel('inclination error [deg]')
             ax.set_ylabel('radius error [km]')
             ax.legend()
-            fig.tight_layout()
-            paths += save_figure(fig, out, 'campaign_orbit_errors', formats)
-            plt.close(fig)
-    return paths
+            figures['campaign_orbit_errors'] = fig
+    return figures
 
 
-def _limits(settings: Mapping[str, Any]) -> dict[str, float]:
+def campaign_limits(settings: Mapping[str, Any]) -> dict[str, float]:
+    """
+    Return the heating limits of a campaign's vehicle, for the figures' limit lines.
+
+    ``settings``: what ``campaign_settings.json`` holds (the campaign's scenario and fixed
+    overrides). ``heat_rate_W_cm2`` [W/cm^2] and ``wall_temperature_K`` [K]; empty when the
+    scenario no longer loads here (the figures are then drawn without the lines).
+    """
     from ..core.mission.scenarios import load_scenario
     try:
         scenario = load_scenario(settings['campaign']['scenario'],
@@ -158,7 +185,7 @@ def write_campaign_results(out_dir: str | os.PathLike[str], formats: Sequence[st
     out = Path(out_dir)
     settings = json.loads((out / 'campaign_settings.json').read_text(encoding='utf-8'))
     records = read_runs(out)
-    header, rows = _table(records)
+    header, rows = campaign_table(records)
     with (out / 'runs.csv').open('w', newline='', encoding='utf-8') as stream:
         writer = csv.writer(stream)
         writer.writerow(header)
@@ -166,7 +193,10 @@ def write_campaign_results(out_dir: str | os.PathLike[str], formats: Sequence[st
     stats = campaign_statistics(records)
     (out / 'campaign.json').write_text(json.dumps({**settings, 'statistics': stats}, indent=2,
                                                   allow_nan=True) + '\n', encoding='utf-8')
-    paths = _figures(records, _limits(settings), out / 'figures', formats) if figures else []
+    paths: list[Path] = []
+    if figures:
+        for stem, figure in campaign_figures(records, campaign_limits(settings)).items():
+            paths += save_figure(figure, out / 'figures', stem, formats)
     campaign = settings['campaign']
     low, high = stats['success_probability_95']
     lines = [f'# Campaign {campaign["name"]}: {campaign["scenario"]}', '']

@@ -11,7 +11,9 @@ existing Dask scheduler instead (a cluster: see the manual's campaign how-to for
 dask-jobqueue on SLURM or PBS). A progress bar shows the runs done, the failures and the ETA.
 Started again with the same folder, seed and file, a campaign runs only its missing runs.
 Writes ``DIR/runs/`` (one record per run), ``DIR/runs.csv``, ``DIR/campaign.json``,
-``DIR/figures/`` and ``DIR/report.md`` (:mod:`aeroassist_ros.analysis.campaign`).
+``DIR/figures/`` and ``DIR/report.md`` (:mod:`aeroassist_ros.analysis.campaign`). A thin layer
+over :func:`aeroassist_ros.api.campaign`, which checks the arguments and raises the errors this
+command reports.
 
 Exit codes: 0 written (whatever the runs' outcomes), 2 bad arguments or campaign file, 130
 interrupted (the finished runs are kept).
@@ -51,26 +53,17 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     """Run (or resume) the campaign, then write its table, statistics, figures and report."""
-    from ..analysis.campaign import write_campaign_results
-    from ..core.config.params import ConfigError
-    from ..core.config.resources import writable_directory
-    from ..core.mission.campaign import load_campaign, run_campaign
-    if args.runs < 1 or (args.scheduler is None and args.workers < 1):
-        print('aeroassist campaign: --runs and --workers must be at least 1', file=sys.stderr)
-        return 2
-    try:
-        config = load_campaign(args.name)
-        writable_directory(args.out)
-    except ConfigError as error:
-        print(f'aeroassist campaign: {error}', file=sys.stderr)
-        return 2
-    from tqdm import tqdm
-    bar = tqdm(total=args.runs, unit='run', disable=args.quiet or None, dynamic_ncols=True,
-               desc=f'campaign {config.name}')
+    from .. import api
+    bar: Any = None
     failures = 0
 
-    def progress(record: dict[str, Any], done: int, total: int) -> None:
-        nonlocal failures
+    def progress(done: int, total: int, record: dict[str, Any] | None) -> None:
+        nonlocal bar, failures
+        if record is None:  # the runs start: every argument was accepted
+            from tqdm import tqdm
+            bar = tqdm(total=total, initial=done, unit='run', dynamic_ncols=True,
+                       disable=args.quiet or None, desc=f'campaign {Path(args.name).stem}')
+            return
         failures += record.get('status') != 'ok'
         if bar.disable:
             if not args.quiet:
@@ -81,31 +74,28 @@ def run(args: argparse.Namespace) -> int:
         bar.n = done
         bar.set_postfix(failed=failures, refresh=False)
         bar.refresh()
-    command = (f'aeroassist campaign {args.name} --runs {args.runs} --seed {args.seed} '
-               + (f'--scheduler {args.scheduler}' if args.scheduler else
-                  f'--workers {args.workers}') + f' --out {args.out}')
+    formats = tuple(f.strip() for f in args.formats.split(',') if f.strip())
     try:
-        records = run_campaign(config, args.runs, args.seed, args.out, workers=args.workers,
-                               scheduler=args.scheduler, on_record=progress)
-    except ConfigError as error:
-        bar.close()
+        result = api.campaign(args.name, args.runs, args.out, seed=args.seed,
+                              workers=None if args.scheduler else args.workers,
+                              scheduler=args.scheduler, progress=progress, formats=formats)
+    except api.ConfigError as error:
+        if bar is not None:
+            bar.close()
         print(f'aeroassist campaign: {error}', file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        bar.close()
+        if bar is not None:
+            bar.close()
         print(f'aeroassist campaign: interrupted; the finished runs are in {args.out / "runs"} '
               '(run the same command again to finish)', file=sys.stderr)
         return 130
     bar.close()
-    formats = tuple(f.strip() for f in args.formats.split(',') if f.strip())
-    report = write_campaign_results(args.out, formats, command=command)
-    ok = sum(r.get('status') == 'ok' for r in records)
-    import json
-    stats = json.loads((args.out / 'campaign.json').read_text(encoding='utf-8'))['statistics']
-    low, high = stats['success_probability_95']
-    print(f'campaign {config.name}: {len(records)} runs, {ok} finished, '
-          f'{len(records) - ok} failed; success probability {stats["success_probability"]:.3f} '
+    stats = result.statistics
+    low, high = result.success_interval
+    print(f'campaign {result.name}: {stats["runs"]} runs, {stats["finished"]} finished, '
+          f'{stats["failed"]} failed; success probability {result.success_probability:.3f} '
           f'(95 % {low:.3f} .. {high:.3f})')
     print(f'  table: {args.out / "runs.csv"}, statistics: {args.out / "campaign.json"}, '
-          f'report: {report}')
+          f'report: {args.out / "report.md"}')
     return 0

@@ -14,15 +14,16 @@ Internal state ``x`` (14) and control ``u`` (4), SI units and radians::
     x[6:10]  q_BE        attitude quaternion of body FRD relative to ECEF, scalar first
     x[10:13] omega_BI_B  inertial angular velocity (p, q, r) in body axes [rad/s]
     x[13]    m           mass [kg]
-    u = (T, delta_e, delta_a, delta_r)   thrust along body x [N]; elevator, aileron and rudder
-                                         deflections [rad] (ControlDeflections)
+    u = (T, delta_e, delta_a, delta_r)   thrust along body x (or along thrust_direction_B) [N];
+                                         elevator, aileron and rudder deflections [rad]
+                                         (ControlDeflections)
 
 Equations (Stevens & Lewis, Aircraft Control and Simulation, 3rd ed., Section 1.7, "flat-Earth"
 terms replaced by the rotating-Earth ones; Zipfel, Modeling and Simulation of Aerospace Vehicle
 Dynamics, Chapter 10)::
 
     r_BE_E'     = v_BE_E
-    v_BE_E'     = dcm_EB (F_aero_B + (T, 0, 0)) / m - mu r / |r|^3
+    v_BE_E'     = dcm_EB (F_aero_B + T d_B) / m - mu r / |r|^3
                   - 2 omega_EI x v_BE_E - omega_EI x (omega_EI x r_BE_E)
     q_BE'       = quaternion kinematics with omega_BE_B = omega_BI_B - dcm_BE omega_EI_E
                   (+ K (1 - |q|^2) q, see RigidBodySettings)
@@ -32,7 +33,10 @@ Dynamics, Chapter 10)::
 
 F_aero_B = q S (C_X, C_Y, C_Z) and M_B = q S l (C_mx, C_my, C_mz) from the aerodynamic model at
 the Earth-relative (air-relative) velocity v_B = dcm_BE v_BE_E: V = |v_B|, alpha = atan2(w, u),
-beta = asin(v / V). Thrust acts along body x through the c.g.
+beta = asin(v / V). Thrust acts through the c.g. along the unit vector d_B: body x, (1, 0, 0),
+unless the model is given another ``thrust_direction_B`` (a truth model's thrust misalignment,
+:class:`~aeroassist_ros.core.mission.truth.ThrustMisalignment`); its line passing through the
+c.g., the thrust adds no moment whatever its direction.
 
 Variable mass: the mass decreases at -T/c; the c.g. is fixed in the body, the principal
 moments of inertia keep their configured values (as in the paper, Fig. 1), and the jet-damping
@@ -48,7 +52,9 @@ right wing down), Delta i, altitude and the body rates relative to NED (P, Q, R)
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 import dataclasses
+import math
 from typing import Any
 
 import numpy as np
@@ -101,7 +107,8 @@ def _split(x: Any, xp: Any) -> tuple[Any, Any, Any, Any, Any]:
 def rigid_body_loads(r_BE_E: Any, v_BE_E: Any, dcm_BE: Any, mass_kg: Any, u: Any,
                      aerodynamics: AerodynamicModel | None = None,
                      atmosphere: AtmosphereModel | None = None,
-                     earth: Earth = DEFAULT_EARTH) -> tuple[Any, Any]:
+                     earth: Earth = DEFAULT_EARTH,
+                     thrust_direction_B: Sequence[float] | None = None) -> tuple[Any, Any]:
     """
     Return the translational acceleration and external moment at a given attitude.
 
@@ -121,18 +128,26 @@ def rigid_body_loads(r_BE_E: Any, v_BE_E: Any, dcm_BE: Any, mass_kg: Any, u: Any
         Control (T [N], delta_e, delta_a, delta_r [rad]).
     aerodynamics, atmosphere, earth
         Models; ``atmosphere=None`` is vacuum.
+    thrust_direction_B
+        Unit vector of the thrust in body FRD axes [1]; None: body x, (1, 0, 0) (the thrust
+        is then ``(T, 0, 0)`` exactly). The line of thrust passes through the c.g. either way.
 
     Returns
     -------
     tuple
         (dv_BE_E/dt [m/s^2] in ECEF components, including gravity, Coriolis and centrifugal
-        terms; aerodynamic moment about the c.g. M_B [N m] in body axes). Numeric or symbolic.
+        terms; moment about the c.g. M_B [N m] in body axes: the aerodynamic moment, the
+        thrust adding none). Numeric or symbolic.
 
     """
     xp = ops_for(r_BE_E, v_BE_E, dcm_BE, mass_kg, u)
     thrust = xp.component(u, 0)
     w_e = earth_rate_E(earth, xp)
-    force_b = xp.vec(thrust, 0.0, 0.0)
+    if thrust_direction_B is None:
+        force_b = xp.vec(thrust, 0.0, 0.0)
+    else:
+        d_x, d_y, d_z = (float(c) for c in thrust_direction_B)
+        force_b = xp.vec(thrust * d_x, thrust * d_y, thrust * d_z)
     moment_b: Any = xp.vec(0.0, 0.0, 0.0)
     if atmosphere is not None:
         if aerodynamics is None:
@@ -156,7 +171,8 @@ def rigid_body_loads(r_BE_E: Any, v_BE_E: Any, dcm_BE: Any, mass_kg: Any, u: Any
 def rigid_body_rhs(x: Any, u: Any, mass_properties: MassProperties, propulsion: Propulsion,
                    aerodynamics: AerodynamicModel | None = None,
                    atmosphere: AtmosphereModel | None = None, earth: Earth = DEFAULT_EARTH,
-                   settings: RigidBodySettings = RigidBodySettings()) -> Any:
+                   settings: RigidBodySettings = RigidBodySettings(),
+                   thrust_direction_B: Sequence[float] | None = None) -> Any:
     """
     Right-hand side of the rigid-body equations: dx/dt for ``x``, ``u`` (module docstring).
 
@@ -172,6 +188,8 @@ def rigid_body_rhs(x: Any, u: Any, mass_properties: MassProperties, propulsion: 
         Models behind :mod:`aeroassist_ros.core.models.interfaces`; ``atmosphere=None`` is vacuum.
     earth, settings
         Earth model; quaternion normalization gain.
+    thrust_direction_B
+        Unit vector of the thrust in body FRD axes; None: body x (:func:`rigid_body_loads`).
 
     Returns
     -------
@@ -185,7 +203,8 @@ def rigid_body_rhs(x: Any, u: Any, mass_properties: MassProperties, propulsion: 
     r_e, v_e, quat, omega, mass = _split(x, xp)
     c_be = dcm_from_quaternion(quat)
     w_e = earth_rate_E(earth, xp)
-    accel, moment_b = rigid_body_loads(r_e, v_e, c_be, mass, u, aerodynamics, atmosphere, earth)
+    accel, moment_b = rigid_body_loads(r_e, v_e, c_be, mass, u, aerodynamics, atmosphere, earth,
+                                       thrust_direction_B)
     quat_dot = quaternion_rates(quat, omega - matmul(c_be, w_e),
                                 settings.quaternion_normalization_gain_1_s)
     ixx = mass_properties.inertia_xx_kg_m2
@@ -316,6 +335,10 @@ class RigidBodyModel(EquationSet):
         Aerodynamic and atmosphere models; ``atmosphere=None`` is vacuum.
     earth, settings
         Earth model; numerical settings.
+    thrust_direction_B
+        Unit vector of the thrust in body FRD axes [1], through the c.g.; None (default):
+        body x. A truth model's thrust misalignment sets it
+        (:func:`~aeroassist_ros.core.mission.truth.thrust_direction_B`).
 
     Notes
     -----
@@ -335,10 +358,19 @@ class RigidBodyModel(EquationSet):
     def __init__(self, mass_properties: MassProperties, propulsion: Propulsion,
                  aerodynamics: AerodynamicModel | None = None,
                  atmosphere: AtmosphereModel | None = None, earth: Earth = DEFAULT_EARTH,
-                 settings: RigidBodySettings = RigidBodySettings()) -> None:
+                 settings: RigidBodySettings = RigidBodySettings(),
+                 thrust_direction_B: Sequence[float] | None = None) -> None:
         super().__init__()
         if atmosphere is not None and aerodynamics is None:
             raise ValueError('RigidBodyModel: an atmosphere needs an aerodynamic model')
+        #: Unit vector of the thrust in body FRD axes, or None for body x.
+        self.thrust_direction_B: tuple[float, float, float] | None = None
+        if thrust_direction_B is not None:
+            d = tuple(float(c) for c in thrust_direction_B)
+            if len(d) != 3 or not math.isclose(math.hypot(*d), 1.0, rel_tol=0.0, abs_tol=1e-12):
+                raise ValueError('RigidBodyModel: thrust_direction_B must be a unit vector of 3 '
+                                 f'components, got {thrust_direction_B!r}')
+            self.thrust_direction_B = (d[0], d[1], d[2])
         self.mass_properties = mass_properties
         self.propulsion = propulsion
         self.aerodynamics = aerodynamics
@@ -351,7 +383,8 @@ class RigidBodyModel(EquationSet):
     def rhs(self, x: Any, u: Any) -> Any:
         """Return dx/dt (numeric or symbolic); see :func:`rigid_body_rhs`."""
         return rigid_body_rhs(x, u, self.mass_properties, self.propulsion, self.aerodynamics,
-                              self.atmosphere, self.earth, self.settings)
+                              self.atmosphere, self.earth, self.settings,
+                              self.thrust_direction_B)
 
     def output_vector(self, x: Any) -> Any:
         """Return the outputs in :attr:`output_names` order (numeric or symbolic)."""

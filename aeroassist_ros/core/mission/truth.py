@@ -18,7 +18,9 @@ What can differ (each a key of :class:`TruthModel`):
 - the aerodynamics: lift and drag coefficient factors (``lift_scale``, ``drag_scale``,
   :class:`~aeroassist_ros.core.models.aero.scaled.ScaledAerodynamics`);
 - the propulsion: a specific-impulse factor (``specific_impulse_scale``: the same commanded
-  thrust burns more or less propellant);
+  thrust burns more or less propellant) and a thrust misalignment (``thrust_misalignment``,
+  :class:`ThrustMisalignment`: the engine's thrust direction in the body turned by small pitch
+  and yaw angles, its line still through the c.g.);
 - the initial state the 6-DOF starts from (``initial_state_errors``: altitude, speed,
   flight-path angle and heading errors, the aerodynamic angles and the bank kept) and its mass
   (``mass_error_kg``).
@@ -44,8 +46,9 @@ from ..models.atmosphere.scaled import ScaledAtmosphere
 from ..models.interfaces import AerodynamicModel, AtmosphereModel
 from ..models.vehicle import Vehicle
 
-__all__ = ['DensityPerturbation', 'InitialStateErrors', 'TruthModel', 'build_truth_model',
-           'truth_atmosphere', 'truth_initial_state', 'world_of']
+__all__ = ['DensityPerturbation', 'InitialStateErrors', 'ThrustMisalignment', 'TruthModel',
+           'build_truth_model', 'thrust_direction_B', 'truth_atmosphere', 'truth_initial_state',
+           'world_of']
 
 
 @dataclasses.dataclass(frozen=True)
@@ -89,6 +92,55 @@ class InitialStateErrors(Config):
 
 
 @dataclasses.dataclass(frozen=True)
+class ThrustMisalignment(Config):
+    """
+    The engine's thrust direction in the body, turned from body x by two small angles.
+
+    The direction flown is ``d_B = R_z(yaw) R_y(pitch) (1, 0, 0) = (cos(pitch) cos(yaw),
+    cos(pitch) sin(yaw), -sin(pitch))`` in body FRD axes (:func:`thrust_direction_B`;
+    ``R_y``, ``R_z`` the right-handed rotations about body y and z): a positive pitch tilts the
+    thrust toward -z_B (up, as a nose-up pitch turns body x), a positive yaw toward +y_B
+    (right). The thrust magnitude is the commanded one: its axial part is
+    ``T cos(pitch) cos(yaw)``, the rest is across body x.
+
+    The misaligned line of thrust still passes through the c.g.: the misalignment is an
+    angular error of the engine about the c.g. and adds no moment: at the same state and
+    controls the rotational equations are the nominal world's, bit for bit, and only the
+    force differs. The vehicle file declares no nozzle station, and the moment of a
+    thrust line offset from the c.g. (``T`` times the offset; for a nozzle 3 m behind the c.g.,
+    0.2 deg of misalignment at 89 kN gives about 0.9 kN m) would be another error, not this
+    one. The impulses of the exit guidance (the circularization after the pass) are not
+    misaligned: they are not flown by the 6-DOF.
+    """
+
+    KIND = 'thrust misalignment'
+
+    pitch_deg: float = param(0.0, unit='deg', minimum=-10.0, maximum=10.0,
+                             description='Rotation of the thrust direction about body y '
+                                         '(positive: toward -z_B, up)')
+    yaw_deg: float = param(0.0, unit='deg', minimum=-10.0, maximum=10.0,
+                           description='Rotation of the thrust direction about body z, after '
+                                       'the pitch (positive: toward +y_B, right)')
+
+    @property
+    def nonzero(self) -> bool:
+        """Tell whether either angle is non-zero."""
+        return self.pitch_deg != 0.0 or self.yaw_deg != 0.0
+
+
+def thrust_direction_B(misalignment: ThrustMisalignment) -> tuple[float, float, float]:
+    """
+    Return the unit thrust direction in body FRD axes of a misalignment [1].
+
+    ``R_z(yaw) R_y(pitch) (1, 0, 0)`` (:class:`ThrustMisalignment`); ``(1.0, 0.0, -0.0)`` for
+    zero angles, which :func:`build_truth_model` never passes on (a truth without misalignment
+    keeps the thrust ``(T, 0, 0)`` as the planning model has it).
+    """
+    pitch, yaw = math.radians(misalignment.pitch_deg), math.radians(misalignment.yaw_deg)
+    return (math.cos(yaw) * math.cos(pitch), math.sin(yaw) * math.cos(pitch), -math.sin(pitch))
+
+
+@dataclasses.dataclass(frozen=True)
 class TruthModel(Config):
     """
     How the world the 6-DOF flies differs from the planning model (scenario key ``truth``).
@@ -112,6 +164,8 @@ class TruthModel(Config):
     specific_impulse_scale: float = param(
         1.0, unit='1', minimum=0.1, maximum=10.0,
         description='Factor on the truth specific impulse (propellant burnt per unit thrust)')
+    thrust_misalignment: ThrustMisalignment = dataclasses.field(
+        default_factory=ThrustMisalignment)
     mass_error_kg: float = param(
         0.0, unit='kg', minimum=-1e5, maximum=1e5,
         description='Truth mass minus the model mass at the start of the simulated window')
@@ -142,7 +196,9 @@ def build_truth_model(truth: TruthModel, vehicle: Vehicle, atmosphere: Atmospher
     Return the truth's rigid-body equations (paper Eqs. C1-C7): ``vehicle`` in ``atmosphere``.
 
     With a nominal ``truth`` the result is ``planning_model`` itself when given (the same
-    object: nothing is rebuilt or recompiled), else the planning model built afresh.
+    object: nothing is rebuilt or recompiled), else the planning model built afresh. A thrust
+    misalignment sets the model's ``thrust_direction_B`` (:func:`thrust_direction_B`); without
+    one it stays None (thrust along body x, as in the planning model).
     """
     if truth.nominal and planning_model is not None:
         return planning_model
@@ -154,8 +210,10 @@ def build_truth_model(truth: TruthModel, vehicle: Vehicle, atmosphere: Atmospher
         propulsion = dataclasses.replace(
             propulsion, specific_impulse_s=propulsion.specific_impulse_s
             * truth.specific_impulse_scale)
+    direction = (thrust_direction_B(truth.thrust_misalignment)
+                 if truth.thrust_misalignment.nonzero else None)
     return RigidBodyModel(vehicle.mass, propulsion, aerodynamics,
-                          truth_atmosphere(truth, atmosphere))
+                          truth_atmosphere(truth, atmosphere), thrust_direction_B=direction)
 
 
 def truth_initial_state(truth: TruthModel, x0: np.ndarray, model: RigidBodyModel) -> np.ndarray:
