@@ -35,6 +35,11 @@ and ``aeroassist campaign`` are thin layers over :func:`run`, :func:`plan` and
 
 Layer: above ``core``, ``bags`` and ``analysis``; it never imports ``ros`` (the node graph is
 ``aeroassist run`` without ``--core-only``), and importing it imports no ROS module.
+
+Why one module: it is the one namespace a script imports (``from aeroassist_ros import api``)
+and the one page of the manual's reference; every function is a thin layer over ``core`` and
+``analysis`` and every result class (:class:`Plan`, :class:`Run`, :class:`Campaign`) only
+accessors over files those layers write, sharing the same changes, errors and folders.
 """
 
 from __future__ import annotations
@@ -595,7 +600,7 @@ class Campaign:
 
     @property
     def name(self) -> str:
-        """Return the campaign's name (the stem of its file)."""
+        """Return the stem of the campaign's file, its name."""
         return str(self.settings['campaign']['name'])
 
     @property
@@ -605,7 +610,7 @@ class Campaign:
 
     @property
     def seed(self) -> int:
-        """Return the campaign seed (run ``i`` draws from ``SeedSequence([seed, i])``)."""
+        """Return the campaign's seed: run ``i`` draws from ``SeedSequence([seed, i])``."""
         return int(self.settings['seed'])
 
     @property

@@ -52,7 +52,7 @@ def _without_times(records):
 
 
 def _without_wall_times(result):
-    """A campaign result's settings, records, statistics and table, without wall times."""
+    """Return a campaign's settings, records, statistics and table, without wall times."""
     stats = {k: v for k, v in result.statistics.items() if k != 'run_wall_time_s'}
     table = {k: v for k, v in result.table.items() if k != 'wall_time_s'}
     return result.settings, _without_times(result.records), stats, table
