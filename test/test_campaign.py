@@ -106,7 +106,7 @@ def test_the_shipped_campaign_files_load_and_name_their_units():
         config = load_campaign(name)
         assert config.name == name and config.dispersions
         assert all(d.unit for d in config.dispersions.values()), name
-    dispersions = load_campaign('optimal_10deg').dispersions
+    dispersions = load_campaign('case1').dispersions
     for axis in ('pitch_deg', 'yaw_deg'):
         misalignment = dispersions[f'truth.thrust_misalignment.{axis}']
         assert misalignment.unit == 'deg' and 0.0 < misalignment.sigma <= 0.25

@@ -3,7 +3,7 @@
 # dispersions below (scenario key `truth`), and re-plans the circularization from its measured
 # exit state. Values are 1-sigma unless bounded. Run with
 #   aeroassist campaign optimal_10deg --runs 200 --seed 1 --out out/campaign
-description: 'Optimal 10 deg plane change in dispersed worlds: density, perturbation, C_L, C_D, Isp, thrust misalignment, mass and entry errors'
+description: 'Optimal 10 deg plane change in dispersed worlds: density, perturbation, C_L, C_D, Isp, mass and entry errors'
 scenario: optimal_10deg
 dispersions:
   truth.density_scale: {distribution: truncated_normal, mean: 1.0, sigma: 0.08, low: 0.75, high: 1.25, unit: '1'}
@@ -15,8 +15,10 @@ dispersions:
   truth.initial_state_errors.flight_path_angle_deg: {distribution: normal, mean: 0.0, sigma: 0.02, unit: deg}
   truth.initial_state_errors.speed_m_s: {distribution: normal, mean: 0.0, sigma: 1.0, unit: m/s}
   truth.initial_state_errors.heading_deg: {distribution: normal, mean: 0.0, sigma: 0.01, unit: deg}
-  truth.thrust_misalignment.pitch_deg: {distribution: normal, mean: 0.0, sigma: 0.1, unit: deg}
-  truth.thrust_misalignment.yaw_deg: {distribution: normal, mean: 0.0, sigma: 0.1, unit: deg}
+  # The README's campaign was drawn from exactly these keys (a campaign folder refuses other
+  # settings); to add the engine's misalignment, e.g.:
+  #   truth.thrust_misalignment.pitch_deg: {distribution: normal, mean: 0.0, sigma: 0.1, unit: deg}
+  #   truth.thrust_misalignment.yaw_deg: {distribution: normal, mean: 0.0, sigma: 0.1, unit: deg}
 seeded: [truth.density_perturbation.seed]
 success:
   radius_tolerance_m: 1000.0
