@@ -8,15 +8,18 @@ Nothing here is copied by hand: the topics come from :data:`aeroassist_ros.ros.c
 :data:`~aeroassist_ros.ros.contract.ACTIONS`, every node's parameters from the
 configuration class its module declares (a :class:`~aeroassist_ros.core.config.params.Config`
 subclass defined in ``aeroassist_ros.ros.nodes.<module>``; settable while running: the
-module's ``DYNAMIC``), the configuration files' keys from their classes' declarations, and the
-command line from its argument parser.
+module's ``DYNAMIC``; where ``config/nodes/<node>.yaml`` gives another value, both), the
+configuration files' keys from their classes' declarations, and the command line from its
+argument parser.
 
 Directives: ``aeroassist-topics``, ``aeroassist-actions``, ``aeroassist-node-parameters``
-(every node, one section each), ``aeroassist-config DOTTED.CLASS`` (option ``:prefix:``) and ``aeroassist-cli``.
+(every node, one section each), ``aeroassist-config DOTTED.CLASS`` (option ``:prefix:``) and
+``aeroassist-cli``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import inspect
 import pkgutil
@@ -76,14 +79,44 @@ def _default_text(declared: Any) -> str:
     return str(value) if value != '' else "''"
 
 
-def declaration_rows(config_class: Any, prefix: str = '', settable: tuple[str, ...] | None = None
-                     ) -> list[list[str]]:
-    """Rows (key, type, default, unit, range[, settable], description) of a Config class."""
+def node_file_values(node: str) -> dict[str, Any]:
+    """
+    Return the parameters ``config/nodes/<node>.yaml`` gives a node, by dotted name ({} if none).
+
+    The graph run and the launch file start each node with its file, so where a value there
+    differs from the declared default the reference shows both.
+    """
+    from aeroassist_ros.core.config.params import dotted_keys, load_yaml
+    from aeroassist_ros.core.config.resources import config_dir
+    path = config_dir() / 'nodes' / f'{node}.yaml'
+    if not path.is_file():
+        return {}
+    document = load_yaml(path) or {}
+    values: dict[str, Any] = {}
+    for key, section in document.items():
+        if str(key).split('/')[-1] == node and isinstance(section, dict):
+            values.update(dotted_keys(section.get('ros__parameters') or {}, {}))
+    return values
+
+
+def declaration_rows(config_class: Any, prefix: str = '', settable: tuple[str, ...] | None = None,
+                     file_values: dict[str, Any] | None = None) -> list[list[str]]:
+    """
+    Rows (key, type, default, unit, range[, settable], description) of a Config class.
+
+    ``file_values``: the values a node's parameter file gives (:func:`node_file_values`); a
+    default they change reads ``2 (node file: 5)``.
+    """
     rows = []
     for declared in config_class.declarations(prefix):
         kind = 'list' if declared.kind is tuple else declared.kind.__name__
-        row = [declared.name, kind, _default_text(declared), declared.unit or '-',
-               declared.range_text()]
+        default = _default_text(declared)
+        if file_values and declared.name in file_values:
+            given = _default_text(dataclasses.replace(declared,
+                                                      default=file_values[declared.name]))
+            if given != default:
+                default = f'{default} (node file: {given})'
+        row = [declared.name, kind, default, declared.unit or '-', declared.range_text()]
         if settable is not None:
             row.append('yes' if declared.name in settable else 'no')
         rows.append(row + [declared.description])
@@ -141,7 +174,8 @@ class NodeParametersDirective(SphinxDirective):
                                        f'{config_class.__name__}.')
             section += table(['parameter', 'type', 'default', 'unit', 'range',
                               'settable while running', 'description'],
-                             declaration_rows(config_class, settable=settable))
+                             declaration_rows(config_class, settable=settable,
+                                              file_values=node_file_values(name)))
             out.append(section)
         return out
 
