@@ -5,15 +5,19 @@ The manual builds without a warning, and its reference holds every declared topi
 
 The build is the one of ``make docs`` (Sphinx, warnings as errors) into a temporary folder; the
 reference pages are generated from ``ros/contract.py`` and the configuration classes, so a
-topic or parameter missing from them means the generation lost it.
+topic or parameter missing from them means the generation lost it. The checks read the tables
+of the built pages row by row, each in its own section (a node's parameters in that node's
+section, the topics in the topics table), and a test shows that they fail on a built page with
+one row taken out.
 """
 
-import html
+from html.parser import HTMLParser
 from pathlib import Path
 import re
 import subprocess
 import sys
 
+from docutils.nodes import make_id
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -29,43 +33,156 @@ def built(tmp_path_factory):
     return out
 
 
-def _text(page: Path) -> str:
-    return html.unescape(re.sub(r'<[^>]+>', '', page.read_text(encoding='utf-8')))
+class _Tables(HTMLParser):
+    """The body rows of every table of a page, under the id of the section holding it."""
+
+    def __init__(self) -> None:
+        super().__init__(convert_charrefs=True)
+        self.sections: list[str] = []
+        self.tables: list[tuple[tuple[str, ...], list[list[str]]]] = []
+        self._row: list[str] | None = None
+        self._cell: list[str] | None = None
+        self._in_body = False
+
+    def handle_starttag(self, tag, attrs):
+        if tag == 'section':
+            self.sections.append(dict(attrs).get('id') or '')
+        elif tag == 'table':
+            self.tables.append((tuple(self.sections), []))
+        elif tag == 'tbody':
+            self._in_body = True
+        elif tag == 'tr' and self._in_body:
+            self._row = []
+        elif tag == 'td' and self._row is not None:
+            self._cell = []
+
+    def handle_endtag(self, tag):
+        if tag == 'section' and self.sections:
+            self.sections.pop()
+        elif tag == 'tbody':
+            self._in_body = False
+        elif tag == 'tr' and self._row is not None:
+            self.tables[-1][1].append(self._row)
+            self._row = None
+        elif tag == 'td' and self._cell is not None and self._row is not None:
+            self._row.append(' '.join(''.join(self._cell).split()))
+            self._cell = None
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell.append(data)
+
+
+def tables_in(page_html: str, section: str) -> list[list[list[str]]]:
+    """Return the body rows of the tables inside the section of id ``section`` of a page."""
+    parser = _Tables()
+    parser.feed(page_html)
+    return [rows for sections, rows in parser.tables if section in sections]
+
+
+def first_column(page_html: str, section: str) -> list[str]:
+    """Return the first cells of the rows of the tables of a section, in order."""
+    return [row[0] for rows in tables_in(page_html, section) for row in rows if row]
+
+
+def node_sections() -> list[tuple[str, object]]:
+    """(node name, configuration class) of every node module, as the reference builds them."""
+    sys.path.insert(0, str(ROOT / 'docs' / 'manual' / '_ext'))
+    import aeroassist_reference
+    return [(name, config_class) for name, _, config_class, _ in
+            aeroassist_reference.node_configs()]
+
+
+def missing_from_nodes_page(page_html: str) -> list[str]:
+    """List what the built nodes page lacks: topics, actions, node parameters, graph keys."""
+    from aeroassist_ros.ros import contract
+    from aeroassist_ros.ros.graph.run import GraphConfig
+    missing = []
+    rows = [row for rows in tables_in(page_html, 'topics') for row in rows]
+    listed = {row[0]: row[1] for row in rows if len(row) > 1}
+    for topic in [*contract.TOPICS.values(), contract.DIAGNOSTICS]:
+        if listed.get(topic.name) != topic.type_name:
+            missing.append(f'topic {topic.name} ({topic.type_name})')
+    actions = first_column(page_html, 'actions')
+    missing += [f'action {name}' for name in contract.ACTIONS if name not in actions]
+    for name, config_class in node_sections():
+        listed_names = first_column(page_html, make_id(f'node-{name}'))
+        missing += [f'{name} parameter {d.name}' for d in config_class.declarations()
+                    if d.name not in listed_names]
+    parser = _Tables()
+    parser.feed(page_html)
+    everywhere = {row[0] for _, rows in parser.tables for row in rows if row}
+    missing += [f'graph key {d.name}' for d in GraphConfig.declarations('graph.')
+                if d.name not in everywhere]
+    return missing
 
 
 def test_the_reference_holds_every_topic_and_every_node_parameter(built):
+    page = (built / 'reference' / 'nodes.html').read_text(encoding='utf-8')
+    assert missing_from_nodes_page(page) == []
+    # Every executable node of the package has its section (setup.py's console scripts).
     sys.path.insert(0, str(ROOT / 'docs' / 'manual' / '_ext'))
     import aeroassist_reference
     from aeroassist_ros.ros import contract
-    from aeroassist_ros.ros.graph.run import GraphConfig
-    text = _text(built / 'reference' / 'nodes.html')
-    for topic in [*contract.TOPICS.values(), contract.DIAGNOSTICS]:
-        assert topic.name in text and topic.type_name in text, topic.name
+    scripts = re.findall(r"'\w+ = (aeroassist_ros\.ros\.nodes\.\w+):main'",
+                         (ROOT / 'setup.py').read_text(encoding='utf-8'))
     configs = aeroassist_reference.node_configs()
-    names = {name for name, *_ in configs}
-    assert {'recorder', 'trajectory_planner', 'inverse_simulation', 'dynamics'} <= names
-    for name, _, config_class, _ in configs:
-        section = text.split(name, 1)[1]
-        for declared in config_class.declarations():
-            assert declared.name in section, (name, declared.name)
-    for declared in GraphConfig.declarations('graph.'):
-        assert declared.name in text, declared.name
+    assert len(scripts) >= 5 and set(scripts) <= {module for _, module, _, _ in configs}
+    assert set(contract.NODES) <= {name for name, _, _, _ in configs}
+
+
+def test_the_check_fails_when_a_row_is_missing_from_the_built_reference(built):
+    """The check above can fail: the same page with one row taken out is caught."""
+    page = (built / 'reference' / 'nodes.html').read_text(encoding='utf-8')
+
+    def without_row(text: str, section: str, cell: str) -> str:
+        start = text.index(f'id="{section}"')
+        row = re.compile(r'<tr[^>]*>(?:(?!</tr>).)*?<span class="pre">' + re.escape(cell) +
+                         r'</span>.*?</tr>', re.S)
+        match = row.search(text, start)
+        assert match is not None, (section, cell)
+        return text[:match.start()] + text[match.end():]
+
+    dynamics = make_id('node-dynamics')
+    assert missing_from_nodes_page(without_row(page, dynamics, 'lockstep.reply_timeout_s')) == \
+        ['dynamics parameter lockstep.reply_timeout_s']
+    # The same name in the inverse node's section does not stand in for the dynamics node's.
+    assert 'lockstep.reply_timeout_s' in first_column(page, make_id('node-inverse-simulation'))
+    assert missing_from_nodes_page(without_row(page, 'topics', 'state/flight')) == \
+        ['topic state/flight (aeroassist_msgs/msg/FlightOutputs)']
+    assert missing_from_nodes_page(without_row(page, 'actions', 'plan_plane_change')) == \
+        ['action plan_plane_change']
 
 
 def test_the_reference_holds_every_configuration_key_and_command(built):
+    import html
     from aeroassist_ros.cli import build_parser
     from aeroassist_ros.core.mission.optimal import OptimalScenario
     from aeroassist_ros.core.mission.scenarios import InverseScenario
     from aeroassist_ros.core.models.vehicle_config import VehicleConfig
-    text = _text(built / 'reference' / 'configuration.html')
-    for config_class in (VehicleConfig, InverseScenario, OptimalScenario):
-        for declared in config_class.declarations():
-            assert declared.name in text, (config_class.__name__, declared.name)
-    cli = _text(built / 'reference' / 'cli.html')
-    for command in ('run', 'plan', 'analyze', 'compare', 'scenarios', 'showcase', 'sensitivity'):
+    from aeroassist_ros.core.planner.problems.plane_change import PlaneChangeConfig
+    page = (built / 'reference' / 'configuration.html').read_text(encoding='utf-8')
+    for section, config_class in (('vehicle-files', VehicleConfig),
+                                  ('inverse-scenarios', InverseScenario),
+                                  ('optimal-scenarios', OptimalScenario),
+                                  ('planner-settings', PlaneChangeConfig)):
+        assert first_column(page, section) == [d.name for d in config_class.declarations()], \
+            config_class.__name__
+
+    def text(name: str) -> str:
+        raw = (built / 'reference' / name).read_text(encoding='utf-8')
+        return html.unescape(re.sub(r'<[^>]+>', '', raw))
+
+    cli = text('cli.html')
+    parser = build_parser()
+    commands = [command for action in parser._actions  # noqa: SLF001 (argparse's sub-parsers)
+                if action.dest == 'command' for command in action.choices]
+    assert {'run', 'plan', 'analyze', 'compare', 'scenarios', 'showcase', 'sensitivity',
+            'campaign'} <= set(commands)
+    for command in commands:
         assert f'aeroassist {command}' in cli, command
-    assert '--core-only' in cli and build_parser().prog == 'aeroassist'
-    api = _text(built / 'reference' / 'api.html')
+    assert '--core-only' in cli and parser.prog == 'aeroassist'
+    api = text('api.html')
     from aeroassist_ros import api as module
     for name in ('load_vehicle', 'load_scenario', 'plan', 'run', 'load_run', 'load_plan',
                  'Plan', 'Run'):
@@ -75,7 +192,7 @@ def test_the_reference_holds_every_configuration_key_and_command(built):
 
 
 def test_the_reference_generation_fails_when_a_declaration_is_dropped():
-    """The check above can fail: a table built without one declaration lacks its name."""
+    """The table rows are the declarations, one each, in order."""
     sys.path.insert(0, str(ROOT / 'docs' / 'manual' / '_ext'))
     import aeroassist_reference
     from aeroassist_ros.ros.nodes.dynamics import DynamicsNodeConfig
