@@ -153,6 +153,17 @@ def test_a_bad_planner_setting_or_vehicle_raises_the_commands_error(capsys, tmp_
     assert 'heating.emissivity' in str(info.value) and 'above the maximum' in str(info.value)
 
 
+def test_a_run_that_cannot_be_read_raises_the_analyze_commands_error(capsys, tmp_path):
+    empty = tmp_path / 'empty'
+    empty.mkdir()
+    for path, reason in ((tmp_path / 'nowhere', 'no such file or directory'), (empty, '')):
+        with pytest.raises(api.AnalysisError) as info:
+            api.load_run(path)
+        line = _cli_error(capsys, 'analyze', str(path), '--out', str(tmp_path / 'report'))
+        assert line == f'aeroassist analyze: {info.value}'
+        assert line.startswith(f'aeroassist analyze: {path}') and reason in line
+
+
 # -- a run through the API is the command's run -------------------------------------------------
 
 @pytest.fixture(scope='module')
