@@ -7,8 +7,12 @@ The plant integrates x' = u with explicit Euler and owns sim time; the controlle
 u = -k x. The exact discrete solution x_k = x_0 (1 - k dt)^k is the reference.
 """
 
+import io
 import json
 import signal
+import sys
+import threading
+import time
 
 from aeroassist_ros.bags.reader import BagReader
 from aeroassist_ros.ros.convert import nanoseconds_from_time
@@ -162,6 +166,29 @@ def test_run_files_and_specs_are_validated(tmp_path):
     with pytest.raises(sup.ConfigError, match="role 'boss'"):
         sup.Supervisor([sup.ChildSpec('a', ('true',), role='boss')])
     assert sup.ChildResult('a', -signal.SIGKILL, 'exited').describe() == 'killed by SIGKILL'
+
+
+def test_terminate_sends_sigterm_to_every_running_child():
+    """What a second SIGINT to ``aeroassist run`` does: SIGTERM to every child, then a wait."""
+    class NoStop:
+        requested = False
+        signal_name = None
+
+    sleeper = (sys.executable, '-c', 'import time; time.sleep(120)')
+    err = io.StringIO()
+    supervisor = sup.Supervisor([sup.ChildSpec('a', sleeper), sup.ChildSpec('b', sleeper)],
+                                out=io.StringIO(), err=err)
+    outcome = []
+    thread = threading.Thread(target=lambda: outcome.append(supervisor.run(NoStop())))
+    thread.start()
+    deadline = time.monotonic() + 30.0
+    while '[supervisor] starting b' not in err.getvalue() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    supervisor.terminate(10.0)
+    thread.join(30.0)
+    assert not thread.is_alive() and len(outcome) == 1, err.getvalue()
+    assert [c.returncode for c in outcome[0].children] == [-signal.SIGTERM] * 2
+    assert 'killed by SIGTERM' in outcome[0].reason
 
 
 @pytest.fixture

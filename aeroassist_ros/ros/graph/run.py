@@ -460,11 +460,7 @@ def _supervise(children: list[ChildSpec], config: SupervisorConfig, sink: _Sink,
         try:
             result = supervisor.run(stop)
         except KeyboardInterrupt:  # a second SIGINT: do not wait for the orderly stop
-            for child in supervisor._children:
-                if child.proc.poll() is None:
-                    child.proc.send_signal(signal.SIGTERM)
-            for child in supervisor._children:
-                child.proc.wait(config.stop_timeout_s)
+            supervisor.terminate(config.stop_timeout_s)
             raise GraphRunError('aeroassist run: interrupted twice; the nodes were sent SIGTERM '
                                 '(the recorder closes the bag on SIGTERM)', 130) from None
     finally:

@@ -361,6 +361,18 @@ class Supervisor:
                 return f'stopped by {stop.signal_name}', True
             time.sleep(self.config.poll_period_s)
 
+    def terminate(self, timeout_s: float) -> None:
+        """
+        Send SIGTERM to every child still running, then wait up to ``timeout_s`` [s] for each.
+
+        For a caller that cannot wait for the orderly stop of :meth:`run` (a second SIGINT).
+        """
+        for child in self._children:
+            if child.proc.poll() is None:
+                child.proc.send_signal(signal.SIGTERM)
+        for child in self._children:
+            child.proc.wait(timeout_s)
+
     def _stop_all(self) -> None:
         order = [c for c in reversed(self._children) if c.spec.role != 'recorder']
         order += [c for c in reversed(self._children) if c.spec.role == 'recorder']
