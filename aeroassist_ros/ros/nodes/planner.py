@@ -48,7 +48,7 @@ from .. import convert
 from ..convert import plan_profile
 from ..node import EXIT_OK, GraphNode, GraphNodeConfig, main as node_main
 from ...core.config.params import param
-from ...core.earth.frames import DEFAULT_EARTH
+from ...core.earth.frames import DEFAULT_EARTH, spherical_to_ecef
 from ...core.inverse.config import InverseConfig
 from ...core.inverse.laws import evaluate
 
@@ -116,9 +116,7 @@ def planned_path(result: Any, radius_m: float) -> tuple[np.ndarray, np.ndarray] 
     if not isinstance(profiles, dict) or not all(k in profiles for k in keys):
         return None
     t, lat, lon, alt = (np.asarray(profiles[k], dtype=float) for k in keys)
-    radius = radius_m + alt
-    r = np.column_stack([radius * np.cos(lat) * np.cos(lon), radius * np.cos(lat) * np.sin(lon),
-                         radius * np.sin(lat)])
+    r = np.ascontiguousarray(np.asarray(spherical_to_ecef(lat, lon, radius_m + alt)).T)
     keep = np.concatenate([[True], np.diff(t) > 0.0])  # drop repeated phase-boundary samples
     return t[keep], r[keep]
 
