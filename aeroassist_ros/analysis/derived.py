@@ -8,7 +8,7 @@ these and wraps the result as a :class:`~.series.Series`. The models are the cor
 run's atmosphere (:attr:`~.run_data.RunData.atmosphere`), the aerodynamic model of the run's
 vehicle, and for the force balance the rigid-body loads and state layout of
 :mod:`aeroassist_ros.core.dynamics.rigid_body`. The heating of a state is the
-core's too (:func:`aeroassist_ros.core.mission.histories.heating_along`).
+core's too (:func:`aeroassist_ros.core.dynamics.outputs.heating_along`).
 """
 
 from __future__ import annotations
