@@ -200,3 +200,15 @@ def test_the_reference_generation_fails_when_a_declaration_is_dropped():
     names = [row[0] for row in rows]
     assert names == [d.name for d in DynamicsNodeConfig.declarations()]
     assert 'lockstep.reply_timeout_s' in names and all(len(r) == 7 for r in rows)
+
+
+def test_the_node_graph_pages_topic_table_agrees_with_the_contract():
+    """docs/ros.md describes every topic at length by hand: its names and types are the code's."""
+    from aeroassist_ros.ros import contract
+    text = (ROOT / 'docs' / 'ros.md').read_text(encoding='utf-8')
+    table = text.split('| topic | type |', 1)[1].split('\n\n', 1)[0]
+    rows = [[c.strip().strip('`') for c in line.strip('|').split('|')]
+            for line in table.splitlines()[2:]]
+    described = {row[0]: row[1] for row in rows}
+    declared = {t.name: t.type_name for t in [*contract.TOPICS.values(), contract.DIAGNOSTICS]}
+    assert described == declared
