@@ -153,6 +153,20 @@ def test_a_bad_planner_setting_or_vehicle_raises_the_commands_error(capsys, tmp_
     assert 'heating.emissivity' in str(info.value) and 'above the maximum' in str(info.value)
 
 
+def test_no_feasible_plan_raises_the_commands_error(capsys, tmp_path):
+    """IPOPT stopped after two iterations: PlaneChangeUnreachable, the command's exit 3."""
+    stopped = {**COARSE_PLAN, 'ipopt': {'max_iterations': 2}, 'mesh_refinements': 0}
+    with pytest.raises(api.PlaneChangeUnreachable) as info:
+        api.plan(5.0, **stopped)
+    assert isinstance(info.value, api.PlannerError)
+    code = cli.main(['plan', '--delta-i-deg', '5', '--quiet', '--out', str(tmp_path / 'plan'),
+                     *COARSE_SET, '--set', 'ipopt.max_iterations=2',
+                     '--set', 'mesh_refinements=0'])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 3 and err == [f'aeroassist plan: {info.value}']
+    assert 'Maximum_Iterations_Exceeded' in err[0]
+
+
 def test_a_run_that_cannot_be_read_raises_the_analyze_commands_error(capsys, tmp_path):
     empty = tmp_path / 'empty'
     empty.mkdir()
