@@ -250,8 +250,9 @@ class Plan:
         if check is None:
             return None
         names = {f.name for f in dataclasses.fields(ReintegrationCheck)}
-        return ReintegrationCheck(**{k: (math.nan if v is None else v)
-                                     for k, v in check.items() if k in names})
+        values: dict[str, Any] = {k: (math.nan if v is None else v)
+                                  for k, v in check.items() if k in names}
+        return ReintegrationCheck(**values)
 
     @property
     def lands(self) -> bool:

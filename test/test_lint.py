@@ -56,9 +56,14 @@ def test_license_matches_package_xml():
 
 
 def test_mypy_core():
-    """The numerical core type-checks (third-party libraries without stubs are not followed)."""
+    """
+    The numerical core and the Python API type-check.
+
+    Third-party libraries without stubs are not followed.
+    """
     result = subprocess.run(
         [sys.executable, '-m', 'mypy', '--ignore-missing-imports', '--no-error-summary',
-         '--follow-imports=silent', 'aeroassist_ros/core'],
+         '--follow-imports=silent', 'aeroassist_ros/core', 'aeroassist_ros/api.py',
+         'aeroassist_ros/__init__.py'],
         cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stdout + result.stderr
