@@ -212,3 +212,37 @@ def test_the_node_graph_pages_topic_table_agrees_with_the_contract():
     described = {row[0]: row[1] for row in rows}
     declared = {t.name: t.type_name for t in [*contract.TOPICS.values(), contract.DIAGNOSTICS]}
     assert described == declared
+
+
+def _change_table_paths(page: Path) -> list[tuple[str, str]]:
+    """(row, path) of every file or folder the "where do I change X" table of a page names."""
+    text = page.read_text(encoding='utf-8')
+    table = text.split('| To change |', 1)[1].split('\n\n', 1)[0]
+    found = []
+    for line in table.splitlines()[2:]:
+        row = line.strip('|').split('|')[0].strip()
+        for token in re.findall(r'`([^`\s]+)`', line):
+            if '/' in token or token.endswith(('.py', '.yaml')):
+                found.append((row, token))
+    return found
+
+
+@pytest.mark.parametrize('page', ['README.md', 'docs/architecture.md'])
+def test_every_path_of_the_where_do_i_change_x_table_exists(page):
+    """
+    A path is the repository's or the package's; <name> and <node> stand for any file.
+
+    A bare file name is one of the folder the row names before it (``ros/nodes/``,
+    ``core/models/atmosphere/``, ``interfaces/aeroassist_msgs/``).
+    """
+    paths = _change_table_paths(ROOT / page)
+    assert len({row for row, _ in paths}) >= 6
+    missing = []
+    for row, token in paths:
+        pattern = re.sub(r'<\w+>', '*', token.rstrip('/'))
+        folders = [ROOT, ROOT / 'aeroassist_ros', ROOT / 'aeroassist_ros' / 'ros' / 'nodes',
+                   ROOT / 'aeroassist_ros' / 'core' / 'models' / 'atmosphere',
+                   ROOT / 'interfaces' / 'aeroassist_msgs']
+        if not any(list(folder.glob(pattern)) for folder in folders):
+            missing.append(f'{row}: {token}')
+    assert not missing, missing
