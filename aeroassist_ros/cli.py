@@ -9,7 +9,9 @@ the analysis commands work on a machine without rclpy. ``run --core-only`` and `
 thin layers over the Python API (:func:`aeroassist_ros.api.run`,
 :func:`aeroassist_ros.api.plan`). Errors in the input (unknown scenario,
 bad ``--set``, an output folder that cannot be created or written) print one line naming the
-problem and exit with status 2, before any work starts; a failed run exits 1.
+problem and exit with status 2, before any work starts; a failed run exits 1 (a core-only run
+whose inverse simulation fails prints the step's error in one line), and a core-only optimal
+run without a feasible plan exits 3, as ``aeroassist plan`` does.
 """
 
 from __future__ import annotations
@@ -138,6 +140,12 @@ def _run(args: argparse.Namespace) -> int:
                 core_run = api.run(scenario, progress=_progress(progress))
                 core_run = core_run.save(out)
             summary = core_run.summary
+        except api.PlannerError as error:  # an optimal scenario without a feasible plan
+            print(f'aeroassist run: {error}', file=sys.stderr)
+            return 3
+        except api.InverseError as error:  # a step of the inverse simulation failed
+            print(f'aeroassist run: {error}', file=sys.stderr)
+            return 1
         except OSError as error:  # a full disk or a folder gone under the run
             partial = Path(error.filename) if error.filename else None
             if partial is not None and partial.parent.resolve() == out.resolve():

@@ -167,6 +167,30 @@ def test_no_feasible_plan_raises_the_commands_error(capsys, tmp_path):
     assert 'Maximum_Iterations_Exceeded' in err[0]
 
 
+def test_a_failed_step_or_plan_of_a_run_raises_the_commands_error(capsys, tmp_path):
+    """The core-only command reports the API's error in one line: exit 1, or 3 for no plan."""
+    stalled = {'inverse': {'duration_s': 1.0, 'newton_max_iterations': 1,
+                           'newton_tolerance': 1e-15}}
+    with pytest.raises(api.InverseError) as info:
+        api.run('case1', stalled)
+    assert 'step 0 (t = 0.000 s): c.g. level did not converge' in str(info.value)
+    assert 'np.float64' not in str(info.value)
+    code = cli.main(['run', 'case1', '--core-only', '--quiet', '--out', str(tmp_path / 'a'),
+                     '--set', 'inverse.duration_s=1', '--set', 'inverse.newton_max_iterations=1',
+                     '--set', 'inverse.newton_tolerance=1e-15'])
+    assert (code, capsys.readouterr().err.strip().splitlines()) == \
+        (1, [f'aeroassist run: {info.value}'])
+    planner = {**COARSE_PLAN, 'ipopt': {'max_iterations': 2}, 'mesh_refinements': 0}
+    with pytest.raises(api.PlaneChangeUnreachable) as info:
+        api.run('optimal_5deg', planner=planner)
+    sets = [arg for item in COARSE_SET[1::2] + ['ipopt.max_iterations=2', 'mesh_refinements=0']
+            for arg in ('--set', f'planner.{item}')]
+    code = cli.main(['run', 'optimal_5deg', '--core-only', '--quiet', '--out',
+                     str(tmp_path / 'b'), *sets])
+    assert (code, capsys.readouterr().err.strip().splitlines()) == \
+        (3, [f'aeroassist run: {info.value}'])
+
+
 def test_a_run_that_cannot_be_read_raises_the_analyze_commands_error(capsys, tmp_path):
     empty = tmp_path / 'empty'
     empty.mkdir()

@@ -306,9 +306,9 @@ class CgLevel(EngineBase):
             try:
                 delta = np.linalg.solve(jac, system)
             except np.linalg.LinAlgError:
-                raise InverseError(
-                    f'step {step} (t = {t:.3f} s): singular c.g.-level Jacobian; unknowns '
-                    f'{dict(zip(self.unknown_names, np.round(w[:self.nz], 6)))}') from None
+                unknowns = dict(zip(self.unknown_names, np.round(w[:self.nz], 6).tolist()))
+                raise InverseError(f'step {step} (t = {t:.3f} s): singular c.g.-level Jacobian; '
+                                   f'unknowns {unknowns}') from None
             # Limit the angular update to 0.2 rad per iteration (robust far from the solution).
             biggest = float(np.max(np.abs(delta[:3]))) if delta.size else 0.0
             if biggest > 0.2:
@@ -328,10 +328,10 @@ class CgLevel(EngineBase):
                 system, jac = self._cg_newton(x, w, d, laws, self._surface)
             previous = size
         residual, _, _ = self._cg_final(x, w, d, laws, self._surface)
+        unknowns = dict(zip(self.unknown_names, np.round(w[:self.nz], 6).tolist()))
         raise InverseError(f'step {step} (t = {t:.3f} s): c.g. level did not converge in '
                            f'{self.config.newton_max_iterations} iterations, residual '
-                           f'{float(np.max(np.abs(residual))):.3e}; unknowns '
-                           f'{dict(zip(self.unknown_names, np.round(w[:self.nz], 6)))}')
+                           f'{float(np.max(np.abs(residual))):.3e}; unknowns {unknowns}')
 
     def cg_rates(self) -> np.ndarray:
         """
