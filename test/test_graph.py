@@ -41,7 +41,8 @@ SHORT = 'inverse.duration_s=20'
 TRUTH = ['truth.density_scale=1.1', 'truth.density_perturbation.sigma=0.05',
          'truth.lift_scale=0.97', 'truth.drag_scale=1.02', 'truth.specific_impulse_scale=0.98',
          'truth.mass_error_kg=20', 'truth.initial_state_errors.speed_m_s=0.5',
-         'truth.initial_state_errors.heading_deg=0.01']
+         'truth.initial_state_errors.heading_deg=0.01', 'truth.thrust_misalignment.pitch_deg=0.2',
+         'truth.thrust_misalignment.yaw_deg=-0.1']
 DT_NS = 100_000_000
 STEPS = 200
 #: Topics published once per step (and once more for the final state, for the dynamics').
@@ -426,7 +427,11 @@ class _Launcher:
 
 def _running(launcher, wait_for, sim_time_s=20.0):
     def progressed():
-        for line in launcher.output().splitlines():
+        # The dynamics node's progress lines (about one a second) are in graph.log; the
+        # console has the run's own, every few seconds.
+        log = launcher.out / 'graph.log'
+        text = log.read_text(encoding='utf-8', errors='replace') if log.is_file() else ''
+        for line in text.splitlines():
             if line.startswith('[dynamics] [INFO] t = '):
                 if float(line.split('t = ')[1].split()[0]) >= sim_time_s:
                     return True
