@@ -361,6 +361,18 @@ class Supervisor:
                 return f'stopped by {stop.signal_name}', True
             time.sleep(self.config.poll_period_s)
 
+    def terminate(self, timeout_s: float) -> None:
+        """
+        Send SIGTERM to every child still running, then wait up to ``timeout_s`` [s] for each.
+
+        For a caller that cannot wait for the orderly stop of :meth:`run` (a second SIGINT).
+        """
+        for child in self._children:
+            if child.proc.poll() is None:
+                child.proc.send_signal(signal.SIGTERM)
+        for child in self._children:
+            child.proc.wait(timeout_s)
+
     def _stop_all(self) -> None:
         # The nodes together (each exits in about a second: stopping them one after the other
         # cost the main job seconds), then the recorder(s), so that everything the nodes
