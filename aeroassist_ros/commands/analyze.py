@@ -54,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
     from ..analysis.checks import check_run, FAIL
     from ..analysis.loading import find_runs
     from ..analysis.report import write_report
-    from ..analysis.run_data import RunData
+    from .. import api
     from ..analysis.series import AnalysisError
     formats = tuple(f.strip().lower() for f in args.formats.split(',') if f.strip())
     unknown = [f for f in formats if f not in ('png', 'svg', 'pdf')]
@@ -78,7 +78,9 @@ def run(args: argparse.Namespace) -> int:
         print(f'campaign report: {report}')
         return 0
     try:
-        runs = [RunData.load(p, args.prefer) for path in args.paths for p in find_runs(path)]
+        # Read through the Python API (the same reader and errors as api.load_run).
+        runs = [api.load_run(p, args.prefer).data for path in args.paths
+                for p in find_runs(path)]
         for data in runs:
             if args.scenario and data.scenario != args.scenario:
                 raise AnalysisError(f'{data.source} is a run of '

@@ -42,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
     """Read both runs and print their comparison."""
     from ..analysis.comparison import comparison_rows, format_comparison
     from ..analysis.loading import find_runs
-    from ..analysis.run_data import RunData
+    from .. import api
     from ..analysis.series import AnalysisError
     try:
         runs = []
@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
             if len(found) != 1:
                 raise AnalysisError(f'{path}: holds {len(found)} runs; compare takes one run '
                                     'for each of A and B')
-            runs.append(RunData.load(found[0]))
+            runs.append(api.load_run(found[0]).data)  # the Python API's reader and errors
         rows = comparison_rows(*runs)
     except AnalysisError as error:
         print(f'aeroassist compare: {error}', file=sys.stderr)
