@@ -23,7 +23,7 @@ __version__ = '0.1.0'
 API_NAMES = ('AnalysisError', 'Campaign', 'ConfigError', 'InverseError', 'Plan',
              'PlaneChangeUnreachable', 'PlannerError', 'Run', 'campaign', 'change_scenario',
              'change_vehicle', 'list_scenarios', 'load_campaign', 'load_plan', 'load_run',
-             'load_scenario', 'load_vehicle', 'plan', 'planner_settings', 'run')
+             'load_scenario', 'load_vehicle', 'plan', 'planner_settings', 'run', 'sweep')
 
 
 def __getattr__(name: str) -> Any:

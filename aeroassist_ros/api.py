@@ -70,7 +70,8 @@ __all__ = ['AnalysisError', 'Campaign', 'CampaignConfig', 'ConfigError', 'DEFAUL
            'DEFAULT_VEHICLE', 'InverseError', 'IterationReport', 'Plan', 'PlaneChangeUnreachable',
            'PlannerError', 'Run', 'Scenario', 'Series', 'Vehicle', 'campaign', 'change_scenario',
            'change_vehicle', 'list_scenarios', 'load_campaign', 'load_plan', 'load_run',
-           'load_scenario', 'load_vehicle', 'plan', 'planner_settings', 'run']
+           'load_scenario', 'load_vehicle', 'plan', 'planner_settings', 'run', 'sweep',
+           'sweep_angles']
 
 #: Scenario of :func:`run` without one (the main job, as ``aeroassist run``).
 DEFAULT_SCENARIO = 'optimal_10deg'
@@ -349,6 +350,52 @@ def plan(delta_i_deg: float | None = None, *, vehicle: Vehicle | str = DEFAULT_V
     result = PlaneChangePlanner(config, vehicle).solve(config.delta_i_deg, validate=check,
                                                        on_iteration=on_iteration)
     return _plan_of(result, config)
+
+
+def sweep_angles(delta_i_deg: Sequence[float]) -> list[float]:
+    """
+    Check the angles of a sweep [deg]: at least two, increasing; return them as floats.
+
+    Raises
+    ------
+    ConfigError
+        Saying so, with the angles given.
+
+    """
+    values = [float(v) for v in delta_i_deg]
+    if len(values) < 2 or any(b <= a for a, b in zip(values, values[1:])):
+        raise ConfigError(f'delta_i_deg: give at least two increasing angles, got {values}')
+    return values
+
+
+def sweep(delta_i_deg: Sequence[float], *, vehicle: Vehicle | str = DEFAULT_VEHICLE,
+          settings: PlaneChangeConfig | str | os.PathLike[str] | None = None,
+          changes: Changes = None, check: bool = True, **sections: Any) -> list[Plan]:
+    """
+    Plan a series of Delta i_f by continuation (``aeroassist plan --sweep``), one Plan each.
+
+    The first angle is planned with the multi-start, each next one warm-started from the one
+    before (a failed warm start is retried cold). ``delta_i_deg`` [deg]: at least two,
+    increasing. The other arguments are those of :func:`plan`; ``check`` re-integrates every
+    plan (no mesh refinement: the sweep's own continuation is the remedy it uses).
+
+    Raises
+    ------
+    ConfigError
+        Fewer than two angles, angles not increasing, or a bad setting or vehicle (named).
+    PlaneChangeUnreachable, PlannerError
+        At the first angle with no feasible plan.
+
+    """
+    from .core.planner.problems.plane_change import PlaneChangePlanner
+    values = sweep_angles(delta_i_deg)
+    config = planner_settings(settings, changes, **sections)
+    if not isinstance(vehicle, Vehicle):
+        vehicle = load_vehicle(vehicle)
+    results = PlaneChangePlanner(config, vehicle).sweep(values, validate=check)
+    return [_plan_of(result, config.with_overrides({'delta_i_deg': value},
+                                                    source='delta_i_deg'))
+            for result, value in zip(results, values)]
 
 
 def load_plan(path: str | os.PathLike[str]) -> Plan:

@@ -275,6 +275,27 @@ def test_the_api_plan_equals_the_commands(coarse_plans):
             np.testing.assert_array_equal(plan.profiles[key], profiles[key], err_msg=key)
 
 
+def test_the_api_sweep_equals_the_commands_and_bad_angles_raise_its_error(capsys, tmp_path):
+    """api.sweep and ``aeroassist plan --sweep``: the same plans, the same refusal."""
+    plans = api.sweep([2.0, 3.0], check=False, **COARSE_PLAN)
+    assert [p.summary['delta_i_target_deg'] for p in plans] == pytest.approx([2.0, 3.0],
+                                                                             abs=1e-12)
+    assert [p.summary['config']['delta_i_deg'] for p in plans] == [2.0, 3.0]
+    code = cli.main(['plan', '--sweep', '2,3', '--no-check', '--quiet', '--out',
+                     str(tmp_path / 'sweep'), *COARSE_SET])
+    capsys.readouterr()
+    assert code == 0
+    rows = (tmp_path / 'sweep' / 'sweep.csv').read_text().splitlines()[1:]
+    assert [float(r.split(',')[1]) for r in rows] == [
+        float(f'{p.propellant_fraction:.6g}') for p in plans]
+    with pytest.raises(api.ConfigError) as info:
+        api.sweep([3.0, 2.0])
+    assert 'two increasing angles' in str(info.value)
+    code = cli.main(['plan', '--sweep', '3,2', '--out', str(tmp_path / 'bad')])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and err == [f'aeroassist plan: --sweep: {info.value}']
+
+
 def test_the_plan_result_object(coarse_plans):
     plan, folder = coarse_plans
     assert plan.result is not None and plan.delta_i_deg == 5.0

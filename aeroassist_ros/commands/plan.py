@@ -88,10 +88,10 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
     ``propulsive_fraction``, then ``aeroassisted_fraction_<vehicle>`` and
     ``lands_in_target_<vehicle>`` for every vehicle (empty fractions where no plan was found).
     """
+    from .. import api
     from ..analysis.figures import crossover, figure_sweep, save_figure
     from ..core.config.params import ConfigError
     from ..core.config.resources import writable_directory
-    from ..core.planner.problems.plane_change import PlaneChangePlanner
     from ..progress import Progress
     try:
         values = [float(v) for v in str(args.sweep).split(',') if v.strip()]
@@ -99,8 +99,10 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
         print(f'aeroassist plan: --sweep: expected numbers separated by commas, got '
               f'{args.sweep!r}', file=sys.stderr)
         return 2
-    if len(values) < 2 or any(b <= a for a, b in zip(values, values[1:])):
-        print('aeroassist plan: --sweep: give at least two increasing angles', file=sys.stderr)
+    try:
+        values = api.sweep_angles(values)
+    except ConfigError as error:
+        print(f'aeroassist plan: --sweep: {error}', file=sys.stderr)
         return 2
     out = args.out if args.out is not None else Path('plan_sweep')
     try:
@@ -115,8 +117,9 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
         with Progress(quiet=args.quiet) as progress:
             progress.phase(f'{vehicle.name}: planning the sweep '
                            f'{", ".join(f"{v:g}" for v in values)} deg (IPOPT, continuation)')
-            results = PlaneChangePlanner(config, vehicle).sweep(values,
-                                                                validate=not args.no_check)
+            plans = api.sweep(values, vehicle=vehicle, settings=config,
+                              check=not args.no_check)
+        results = [p.result for p in plans]
         fractions[vehicle.name] = np.array([r.propellant_fraction for r in results])
         landed[vehicle.name] = [bool(r.reintegration is not None and
                                      r.reintegration.lands_in_target and
