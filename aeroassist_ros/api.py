@@ -393,8 +393,7 @@ def sweep(delta_i_deg: Sequence[float], *, vehicle: Vehicle | str = DEFAULT_VEHI
     if not isinstance(vehicle, Vehicle):
         vehicle = load_vehicle(vehicle)
     results = PlaneChangePlanner(config, vehicle).sweep(values, validate=check)
-    return [_plan_of(result, config.with_overrides({'delta_i_deg': value},
-                                                    source='delta_i_deg'))
+    return [_plan_of(result, config.with_overrides({'delta_i_deg': value}, source='delta_i_deg'))
             for result, value in zip(results, values)]
 
 
