@@ -122,6 +122,9 @@ def _run_section(run: RunData, config: ReportConfig) -> tuple[str, list[Check]]:
         lines += [markdown_table(('circularization', 'apoapsis reached', 'impulses',
                                   'radius error', 'eccentricity', 'Δi error', 'm_p/m_i',
                                   'lands in the target orbit'), exit_rows), '']
+    replan_lines = _replan_lines(summary.get('replan'))
+    if replan_lines:
+        lines += replan_lines
     tolerances = config.tolerances_si()
     tracking = []
     for name, error in run.tracking_errors().items():
@@ -143,6 +146,26 @@ def _run_section(run: RunData, config: ReportConfig) -> tuple[str, list[Check]]:
     return '\n'.join(lines), checks
 
 
+def _replan_lines(replan: Any) -> list[str]:
+    """Return the 'Re-plans during the pass' section of a closed-loop run's ``replan`` summary."""
+    if not isinstance(replan, Mapping) or not replan.get('records'):
+        return []
+    lines = ['### Re-plans during the pass', '',
+             f"{replan['attempts']} re-plans every {replan['period_s']:g} s of the pass "
+             f"({replan['accepted']} accepted, {replan['failed']} failed; the plan flown at the "
+             f"end is plan {replan['flown_plan_id']}); solve time median "
+             f"{replan['solve_time_median_s']:.2f} s, worst {replan['solve_time_max_s']:.2f} s.",
+             '']
+    rows = [(str(r['plan_id']), f"{r['time_s']:.1f} s", r['status'], str(r['iterations']),
+             f"{r['solve_time_s']:.2f} s",
+             f"{r['propellant_fraction']:.4f}" if r.get('propellant_fraction') is not None
+             else '—', 'flown' if r['accepted'] else 'kept the previous plan')
+            for r in replan['records']]
+    lines += [markdown_table(('id', 't (from the window start)', 'IPOPT status', 'iterations',
+                              'solve time', 'planned m_p/m_i', 'outcome'), rows), '']
+    return lines
+
+
 def _exit_guidance_rows(exit_guidance: Any) -> list[tuple[str, ...]]:
     """Rows of the 'orbit after the pass' table of an optimal run's ``exit_guidance``."""
     if not isinstance(exit_guidance, Mapping):
@@ -151,7 +174,7 @@ def _exit_guidance_rows(exit_guidance: Any) -> list[tuple[str, ...]]:
     for key, label in (('open_loop', 'planned impulse (open loop)'),
                        ('re_planned', 're-planned from the exit state')):
         orbit = exit_guidance.get(key)
-        if not isinstance(orbit, Mapping):
+        if not isinstance(orbit, Mapping) or 'error' in orbit:
             continue
         rows.append((label, f'{orbit["apoapsis_altitude_m"] / 1e3:.2f} km',
                      ' + '.join(f'{dv:.2f}' for dv in orbit['impulses_m_s']) + ' m/s',

@@ -74,6 +74,9 @@ class GraphBag:
     complete: bool
     #: ``guidance/profile``: joint name -> values, and ``time_from_start`` [s] (empty if none).
     profile: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
+    #: The closed loop's re-plans on ``guidance/profile`` (messages with a ``plan_id`` joint),
+    #: in order: each as :attr:`profile`, plus ``valid_from_ns`` (the header stamp).
+    replans: list[dict[str, np.ndarray]] = dataclasses.field(default_factory=list)
 
 
 #: Fields of typed vector messages that are run constants, not histories.
@@ -210,6 +213,7 @@ def read_graph_bag(bag: str | os.PathLike[str], namespace: str = '') -> GraphBag
                if name not in ('status', 'guidance/profile')}
     statuses: dict[str, NodeStatus] = {}
     profile: dict[str, np.ndarray] = {}
+    replans: list[dict[str, np.ndarray]] = []
     with BagReader(bag) as reader:
         counts = {name: info.message_count for name, info in reader.topics.items()}
         complete = reader.complete
@@ -223,7 +227,14 @@ def read_graph_bag(bag: str | os.PathLike[str], namespace: str = '') -> GraphBag
             if name == 'status':
                 _add_status(statuses, message.message, message.publish_time_ns)
             elif name == 'guidance/profile':
-                profile = _profile(message.message)
+                joints = _profile(message.message)
+                if 'plan_id' in joints:
+                    stamp = message.message.header.stamp
+                    joints['valid_from_ns'] = np.array(int(stamp.sec) * _NS_PER_S
+                                                       + int(stamp.nanosec))
+                    replans.append(joints)
+                else:
+                    profile = joints
             else:
                 vectors[name].add(message.message)
     state = vectors['state/vector']
@@ -289,7 +300,7 @@ def read_graph_bag(bag: str | os.PathLike[str], namespace: str = '') -> GraphBag
             out[f'achieved/{output}'] = achieved
     out['final_state'] = x_all[steps, :14].copy()
     out['final_time'] = np.array(stamps[steps] / _NS_PER_S)
-    return GraphBag(out, saturation, statuses, counts, complete, profile)
+    return GraphBag(out, saturation, statuses, counts, complete, profile, replans)
 
 
 def _profile(msg: Any) -> dict[str, np.ndarray]:

@@ -38,8 +38,8 @@ from ..core.dynamics.outputs import HEATING_OUTPUTS
 from ..core.dynamics.rigid_body import RIGID_BODY_CONTROLS, RIGID_BODY_STATES
 
 __all__ = ['NODES', 'Topic', 'TOPICS', 'STATE_VECTOR_NAMES', 'control_names',
-           'FLIGHT_EXTRA_NAMES', 'SATURATION_LIMITS', 'PLAN_JOINTS', 'PLAN_REQUIRED',
-           'PLAN_SCALE', 'plan_to_joints', 'plan_from_joints', 'stream_qos',
+           'FLIGHT_EXTRA_NAMES', 'SATURATION_LIMITS', 'PLAN_JOINTS', 'PLAN_ID_JOINT',
+           'PLAN_REQUIRED', 'PLAN_SCALE', 'plan_to_joints', 'plan_from_joints', 'stream_qos',
            'latched_qos', 'recorded_topics', 'DIAGNOSTICS', 'diagnostics_qos', 'VIEWS',
            'RECORDING_COPY', 'recording_copy', 'view_qos', 'Action', 'ACTIONS']
 
@@ -76,7 +76,9 @@ TOPICS: dict[str, Topic] = {t.name: t for t in (
           'every rigid-body model output (SI, rad) plus heat_rate W/m^2 and wall_temperature K '
           'and their limits, by field name'),
     Topic('guidance/profile', 'trajectory_msgs/msg/JointTrajectory', 'latched',
-          'trajectory_planner', 'desired laws sampled: values, rates, time_from_start'),
+          'trajectory_planner', 'desired laws sampled: values, rates, time_from_start; '
+          'closed loop: each re-plan too, with the joint plan_id, stamp = the sim time from '
+          'which it is flown'),
     Topic('guidance/path', 'nav_msgs/msg/Path', 'latched', 'trajectory_planner',
           'planned c.g. path in earth (ECEF), optimal scenarios'),
     Topic('guidance/commands', 'aeroassist_msgs/msg/GuidanceCommands', 'view',
@@ -145,6 +147,11 @@ PLAN_JOINTS = {'angle_of_attack': 'angle_of_attack_rad', 'bank_angle': 'bank_ang
                'inclination_change_relative': 'inclination_change_relative_rad',
                'heat_rate': 'heat_rate_W_cm2', 'wall_temperature': 'wall_temperature_K',
                'lift_to_drag': 'lift_to_drag', 'mach': 'mach', 'knudsen': 'knudsen'}
+#: Joint of a closed-loop re-plan's ``guidance/profile`` (not of the open-loop plan, which is
+#: plan 0): the plan id j of the j-th re-plan, at every point; the message's ``header.stamp`` is
+#: the sim time from which the plan is flown, and a failed re-plan (the plan flown is kept) has
+#: this joint alone (:func:`aeroassist_ros.ros.convert.replan_trajectory`).
+PLAN_ID_JOINT = 'plan_id'
 #: Joints of :data:`PLAN_JOINTS` every optimal profile has (the window and the problem need them).
 PLAN_REQUIRED = tuple(list(PLAN_JOINTS)[:list(PLAN_JOINTS).index('time') + 1])
 #: Factor from a plan profile's unit to the SI unit of its joint (W/cm^2 -> W/m^2).

@@ -35,6 +35,8 @@ class GraphProblem:
     profiles: dict[str, tuple[np.ndarray, np.ndarray]] | None
     #: Time of sim time 0 on the scenario's own axis [s] (optimal: the window start).
     time_offset_s: float = 0.0
+    #: The plan's profile arrays (plan keys) of an optimal scenario (None otherwise).
+    plan: dict[str, np.ndarray] | None = None
 
 
 def plan_of_profile(msg: Any) -> dict[str, np.ndarray]:
@@ -70,5 +72,6 @@ def graph_problem(gn: GraphNode, scenario: Any, timeout_s: float) -> GraphProble
     msg = gn.wait_latched('guidance/profile', timeout_s, 'the plan of trajectory_planner')
     if msg is None:
         return None
-    config, profiles, start = pass_problem(scenario.config.inverse, plan_of_profile(msg))
-    return GraphProblem(config, profiles, start)
+    plan = plan_of_profile(msg)
+    config, profiles, start = pass_problem(scenario.config.inverse, plan)
+    return GraphProblem(config, profiles, start, plan)

@@ -9,7 +9,8 @@ SVG. This package is the one import point of the figures; its modules, by family
 
 * :mod:`.inverse_cases`: Figs. 2, 3 and 4 (:func:`figure_case1`, :func:`figure_case2`,
   :func:`figure_case3`);
-* :mod:`.optimal`: Fig. 5a/5b (:func:`figure_optimal`);
+* :mod:`.optimal`: Fig. 5a/5b (:func:`figure_optimal`) and a closed-loop pass's plan history
+  (:func:`figure_replans`);
 * :mod:`.diagnostics`: :func:`figure_heating`, :func:`figure_tracking` and
   :func:`figure_overview`, for any run;
 * :mod:`.studies`: the Δi sweep (:func:`figure_sweep`, :func:`crossover`,
@@ -24,12 +25,12 @@ The paper's captions, file stems and the figure of each scenario are in
 
 from .diagnostics import figure_heating, figure_overview, figure_tracking
 from .inverse_cases import figure_case1, figure_case2, figure_case3
-from .optimal import figure_optimal
+from .optimal import figure_optimal, figure_replans
 from .selection import figures_for_runs
 from .studies import crossover, figure_sweep, figure_tornado, PAPER_SWEEP_POINTS, read_sweep
 from .style import DEFAULT_STYLE, FigureStyle, save_figure
 
 __all__ = ['DEFAULT_STYLE', 'FigureStyle', 'PAPER_SWEEP_POINTS', 'crossover', 'figure_case1',
            'figure_case2', 'figure_case3', 'figure_heating', 'figure_optimal', 'figure_overview',
-           'figure_sweep', 'figure_tornado', 'figure_tracking', 'figures_for_runs', 'read_sweep',
-           'save_figure']
+           'figure_replans', 'figure_sweep', 'figure_tornado', 'figure_tracking',
+           'figures_for_runs', 'read_sweep', 'save_figure']

@@ -5,7 +5,8 @@ The paper's figure of an optimal plane change: Fig. 5a/5b (:func:`figure_optimal
 
 h, Δi, T over the whole maneuver; α with α[(L/D)max], σ, L/D with (L/D)max, β, δe, δa, δr,
 heat rate and wall temperature over the atmospheric pass; the planner's profiles beside the
-6-DOF inverse simulation that flies them.
+6-DOF inverse simulation that flies them. A closed-loop pass also gets its plan history
+(:func:`figure_replans`).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import math
 
 from matplotlib.figure import Figure
+import numpy as np
 
 from .panels import (deflection_panel, empty_note, figure_legend, heating_panels, panel_grid,
                      plot_series, require_runs)
@@ -21,7 +23,7 @@ from ..catalog import CAPTIONS, paper_figure_of
 from ..run_data import RunData
 from ..series import display_label, Series
 
-__all__ = ['figure_optimal']
+__all__ = ['figure_optimal', 'figure_replans']
 
 
 @styled
@@ -125,3 +127,59 @@ def _max_ld(run: RunData) -> tuple[Series | None, Series | None]:
     if run.has('state/mach'):
         return run.max_lift_to_drag()
     return None, None
+
+
+#: Panels of :func:`figure_replans`: (history key of the re-plans, 6-DOF state, label, to SI
+#: display factor).
+_REPLAN_PANELS = (('altitude_m', 'altitude', 'altitude $h$ [km]', 1e-3),
+                  ('speed_m_s', 'speed', 'speed $V$ [m/s]', 1.0),
+                  ('angle_of_attack_rad', 'angle_of_attack', r'$\alpha$ [deg]', 180.0 / math.pi),
+                  ('bank_angle_rad', 'bank_angle', r'$\sigma$ [deg]', 180.0 / math.pi))
+
+
+@styled
+def figure_replans(run: RunData, style: FigureStyle = DEFAULT_STYLE) -> Figure:
+    """
+    Draw the plan history of a closed-loop pass: every re-plan faint, what was flown bold.
+
+    h, V, alpha, sigma over the atmospheric pass: the open-loop plan (dashed grey), each
+    accepted re-plan from its switch on (thin, faint), the 6-DOF states flown (bold), and the
+    re-plan times (dotted; red for a failed re-plan, whose plan was not flown).
+
+    Raises
+    ------
+    AnalysisError
+        A run without re-plans (``replan/`` histories: a closed-loop optimal run).
+
+    """
+    from ..series import AnalysisError
+    h = run.histories
+    if 'replan/record/time_s' not in h:
+        raise AnalysisError(f'{run.label()}: no re-plans in this run (closed-loop optimal '
+                            'scenarios have them: guidance.replan_period_s > 0)')
+    fig, axes = panel_grid(2, 2, style, f'{run.label()}: plan history of the pass '
+                           '(re-plans faint, flown bold)')
+    ids = h.get('replan/plan_id', np.zeros(0))
+    window = run.plan_phase_window(1)
+    plan_time = h.get('plan/time_s', h.get('plan/t'))
+    for ax, (key, state, label, factor) in zip(axes.ravel(), _REPLAN_PANELS):
+        if plan_time is not None and f'plan/{key}' in h:
+            ax.plot(plan_time, h[f'plan/{key}'] * factor, color='0.45', linestyle='--',
+                    linewidth=style.line_width_pt, label='open-loop plan')
+        for k, plan_id in enumerate(np.unique(ids)):
+            mine = ids == plan_id
+            ax.plot(h['replan/time_s'][mine], h[f'replan/{key}'][mine] * factor, color='C0',
+                    alpha=0.35, linewidth=0.6 * style.line_width_pt,
+                    label='re-plans' if k == 0 else '_')
+        if f'state/{state}' in h:
+            ax.plot(h['t'], h[f'state/{state}'] * factor, color='C3',
+                    linewidth=1.6 * style.line_width_pt, label='flown (6-DOF)')
+        for t_s, accepted in zip(h['replan/record/time_s'], h['replan/record/accepted']):
+            ax.axvline(t_s, color='0.6' if accepted else 'C3', linestyle=':', linewidth=0.6)
+        ax.set_ylabel(label)
+        ax.set_xlabel('$t$ [s]')
+        if window:
+            pad = 0.03 * (window[1] - window[0])
+            ax.set_xlim(window[0] - pad, window[1] + pad)
+    figure_legend(fig, axes, style)
+    return fig

@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 
 from .diagnostics import figure_heating, figure_overview, figure_tracking
 from .inverse_cases import figure_case1, figure_case2, figure_case3
-from .optimal import figure_optimal
+from .optimal import figure_optimal, figure_replans
 from .style import DEFAULT_STYLE, FigureStyle
 from ..catalog import paper_figure_of, STEMS
 from ..run_data import RunData
@@ -51,6 +51,8 @@ def figures_for_runs(runs: Sequence[RunData], style: FigureStyle = DEFAULT_STYLE
             for run in group:
                 stem = STEMS.get(figure) or f'fig5_{run.label()}'
                 out[stem] = figure_optimal(run, style)
+                if 'replan/record/time_s' in run.histories:
+                    out[f'{stem}_replans'] = figure_replans(run, style)
             stem_base = STEMS.get(figure, 'fig5')
         elif figure in _BUILDERS:
             stem_base = STEMS[figure]

@@ -350,6 +350,21 @@ class CgLevel(EngineBase):
         """Values and time derivatives of the laws at ``t`` [s] (the slots of ``law_slots``)."""
         return self._law_eval(t) if self._law_size else np.zeros(0)
 
+    def set_profiles(self, profiles: dict[str, tuple[np.ndarray, np.ndarray]]) -> None:
+        """
+        Fly new samples of the ``profile`` laws from now on (a re-plan of the pass).
+
+        Only the function of the laws' values is rebuilt (the same expressions of the new
+        samples): the per-step functions take the laws as inputs, so they are unchanged, and
+        what the previous step left (Newton's start, deflections) carries over.
+        """
+        self.profiles = dict(profiles)
+        t = ca.SX.sym('t')
+        laws = _law_expressions(self.config, t, self.profiles)
+        self._law_eval = BufferedFunction(ca.Function('inverse_law_values', [t], [ca.vertcat(*[
+            ca.vertcat(*_time_derivatives(laws[name], t, self.relative_degree[name] + 1))
+            for name in self.law_names]) if self.law_names else ca.SX(0, 1)]))
+
 
 def _translational_output(name: str, r: ca.SX, v: ca.SX, direction: ca.SX,
                           earth: Earth) -> ca.SX:

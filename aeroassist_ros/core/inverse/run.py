@@ -17,6 +17,7 @@ from collections.abc import Callable
 import dataclasses
 import math
 import time
+from typing import Any
 
 import numpy as np
 
@@ -167,7 +168,8 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
                 progress: Callable[[float, float], None] | None = None,
                 profiles: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
                 truth_model: RigidBodyModel | None = None,
-                truth_initial_state: Callable[[np.ndarray], np.ndarray] | None = None
+                truth_initial_state: Callable[[np.ndarray], np.ndarray] | None = None,
+                guidance: Callable[[int, float, np.ndarray], Any] | None = None
                 ) -> InverseRun:
     """
     Run the inverse simulation of ``config`` through the core (no ROS).
@@ -192,6 +194,12 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
     truth_initial_state
         Maps the trimmed initial state to the one the truth starts from (initial-state and
         mass errors); None: the trimmed state.
+    guidance
+        Closed-loop guidance: called as ``guidance(k, t_k, x_k)`` at every step before the
+        engine's step; new samples of the profile laws it returns (not None) are flown from
+        that step on (:meth:`~.engine.InverseSimulation.set_profiles`), and the desired
+        outputs recorded are those of the laws flown at each step. None: the laws do not
+        change (open loop).
 
     Returns
     -------
@@ -221,9 +229,15 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
     saturation: dict[str, int] = {}
     engine_time = 0.0
     report_every = max(1, n_steps // 50)
+    law_rows = np.zeros((n_steps, engine.law_values(0.0).size)) if guidance else None
     for k in range(n_steps):
         t = k * dt
         states[k] = x
+        if guidance is not None and law_rows is not None:
+            laws = guidance(k, t, x)
+            if laws is not None:
+                engine.set_profiles(laws)
+            law_rows[k] = engine.law_values(t)
         tick = time.perf_counter()
         result = engine.step(t, x, u, k, integrator.impulse_excess_Ns)
         engine_time += time.perf_counter() - tick
@@ -245,7 +259,7 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
     states[n_steps] = x
     t_all = np.arange(n_steps) * dt
     outputs = world.outputs_along(states[:n_steps])
-    desired = desired_outputs(engine, t_all, outputs)
+    desired = desired_outputs(engine, t_all, outputs, law_rows)
     achieved = {name: outputs[_ACHIEVED[name]] for name in desired}
     return InverseRun(config=config, t=t_all, states=states, controls=controls,
                       thrust_command=command, pseudo_controls=pseudo, rate_commands=rates,
@@ -277,9 +291,19 @@ def roll_law_gain(config: InverseConfig, model: RigidBodyModel, x0: np.ndarray,
 
 
 def desired_outputs(engine: InverseSimulation, t_s: np.ndarray,
-                    outputs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Desired value of each imposed output at the times ``t_s`` (the roll-rate law from x)."""
-    desired = engine.desired(t_s)
+                    outputs: dict[str, np.ndarray],
+                    law_rows: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """
+    Desired value of each imposed output at the times ``t_s`` (the roll-rate law from x).
+
+    ``law_rows``, if given, are the laws' values at each of the times (one row per time, the
+    slots of ``engine.law_slots``: the laws flown then); else the engine's laws now.
+    """
+    if law_rows is None:
+        desired = engine.desired(t_s)
+    else:
+        desired = {name: law_rows[:, engine.law_slots[name].start].copy()
+                   for name in engine.law_names}
     if engine.config.outputs.roll_rate_law.enabled:
         chi1 = engine.config.outputs.roll_rate_law.chi1_1_s
         desired['roll_rate_law'] = (-engine.chi0_1_s * outputs['roll']

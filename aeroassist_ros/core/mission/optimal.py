@@ -16,6 +16,12 @@ refused). Outside that window the vehicle coasts in near vacuum, where aerodynam
 cannot move the attitude (a real vehicle would use its reaction-control system, which neither
 the paper nor this package models).
 
+With ``guidance.replan_period_s`` > 0 the pass is flown closed loop: re-planned from the
+measured state at that period (:mod:`aeroassist_ros.core.mission.closed_loop`); the summary
+then has a ``replan`` entry (every attempt: id, time, IPOPT status, iterations, solve time) and
+the histories ``replan/`` keys (:func:`replan_histories`), and the open-loop circularization of
+``exit_guidance`` is the flown plan's.
+
 Histories (:mod:`aeroassist_ros.core.mission.histories`) are on the paper's time axis (``t`` is the
 inverse-simulation time plus the window start) and also carry the plan: ``plan/<name>`` for
 every planner profile (``plan/time_s``, ``plan/altitude_m``, ``plan/angle_of_attack_rad``,
@@ -41,12 +47,13 @@ from ..config.params import Config, ConfigError, param, same_as
 from ..earth.frames import DEFAULT_EARTH, Earth
 from ..inverse.config import AttitudeGains, ControlSelection, CostConfig, InverseConfig
 from ..inverse.run import run_inverse
-from ..planner.problems.plane_change import (load_plane_change_config, PlaneChangeConfig,
-                                             PlaneChangePlanner)
+from ..planner.problems.plane_change import (GuidanceSettings, load_plane_change_config,
+                                             PlaneChangeConfig, PlaneChangePlanner)
 
-__all__ = ['OptimalInverseSettings', 'OptimalScenario', 'inverse_config_for_plan',
-           'exit_guidance', 'pass_problem', 'pass_summary', 'plan_for_scenario', 'plan_profiles',
-           'run_optimal_scenario', 'window_of']
+__all__ = ['OptimalInverseSettings', 'OptimalScenario', 'REPLAN_PROFILE_KEYS', 'closed_loop',
+           'closed_loop_guidance', 'inverse_config_for_plan', 'exit_guidance', 'pass_problem',
+           'pass_summary', 'plan_for_scenario', 'plan_profiles', 'replan_histories',
+           'replan_summary_of', 'run_optimal_scenario', 'window_of']
 
 #: Planner profile -> inverse-simulation output (SI on both sides).
 _PROFILE_OUTPUTS = {'angle_of_attack_rad': 'angle_of_attack', 'bank_angle_rad': 'bank_angle',
@@ -73,6 +80,10 @@ class OptimalInverseSettings(Config):
                     'this (the surfaces have authority: at 10 Pa the planned alpha changes '
                     'faster than the surfaces can turn the vehicle); widened to contain every '
                     'thrust arc')
+    max_duration_s: float = param(
+        0.0, unit='s', minimum=0.0, maximum=100_000.0,
+        description='Inverse-simulate at most this long from the window start (0: the whole '
+                    'window; a shorter pass is for tests and quick looks)')
     speed_bandwidth_rad_s: float = param(
         0.2, unit='rad/s', minimum=0.0, maximum=100.0,
         description='Error-dynamics bandwidth of the speed output V_opt')
@@ -90,6 +101,7 @@ class OptimalScenario(ScenarioHeader):
     kind: str = param('optimal', unit='', choices=('optimal',), description='Scenario kind')
     planner: PlaneChangeConfig = dataclasses.field(default_factory=PlaneChangeConfig)
     inverse: OptimalInverseSettings = dataclasses.field(default_factory=OptimalInverseSettings)
+    guidance: GuidanceSettings = dataclasses.field(default_factory=GuidanceSettings)
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, Any] | None, source: str = '',
@@ -187,6 +199,8 @@ def inverse_config_for_plan(settings: OptimalInverseSettings, profiles: dict[str
                                           for name in _PROFILE_OUTPUTS.values()}
     outputs['speed']['bandwidth_rad_s'] = settings.speed_bandwidth_rad_s
     steps = max(1, int(math.floor((end_s - start_s) / settings.step_s)))
+    if settings.max_duration_s > 0.0:
+        steps = max(1, min(steps, int(math.floor(settings.max_duration_s / settings.step_s))))
     return InverseConfig.from_mapping({
         'duration_s': steps * settings.step_s, 'step_s': settings.step_s,
         'integration_substeps': settings.integration_substeps, 'initial': initial,
@@ -249,13 +263,16 @@ def exit_guidance(scenario: Any, final_state: np.ndarray, final_time_s: float,
     and after the circularization re-planned from that state (``re_planned``, two impulses:
     :mod:`~aeroassist_ros.core.planner.problems.plane_change.exit_guidance`), each with its
     whole-manoeuvre propellant fraction ``propellant_fraction`` (1 - final mass / initial
-    mass). The impulses burn at the truth's exhaust velocity. ``problem`` is the planner's
+    mass), or ``{'error': why}`` when the exit state reaches no apoapsis (a pass cut short by
+    ``inverse.max_duration_s``). The impulses burn at the truth's exhaust velocity. ``problem``
+    is the planner's
     problem and ``truth_model`` the 6-DOF's equations (each built from the scenario when
     None).
     """
     from ..planner.problems.plane_change.exit_guidance import (
         open_loop_circularization, replan_circularization)
     from ..planner.problems.plane_change.problem import plane_change_problem
+    from ..planner.solve import PlannerError
     from ..dynamics.rigid_body import point_mass_state_from_rigid_body
     config: OptimalScenario = scenario.config
     if problem is None:
@@ -268,12 +285,17 @@ def exit_guidance(scenario: Any, final_state: np.ndarray, final_time_s: float,
     up, east, north = (float(c) for c in planned_impulse_up_east_north_m_s)
     impulse = (up, east, north)
     delta_i = config.planner.delta_i_deg
-    out = {}
-    for key, orbit in (
-            ('open_loop', open_loop_circularization(problem, impulse, x_exit, final_time_s,
-                                                    delta_i, exhaust)),
-            ('re_planned', replan_circularization(problem, x_exit, final_time_s, delta_i,
-                                                  exhaust))):
+    out: dict[str, Any] = {}
+    for key, fly in (
+            ('open_loop', lambda: open_loop_circularization(problem, impulse, x_exit,
+                                                            final_time_s, delta_i, exhaust)),
+            ('re_planned', lambda: replan_circularization(problem, x_exit, final_time_s,
+                                                          delta_i, exhaust))):
+        try:
+            orbit = fly()
+        except PlannerError as error:  # e.g. a pass cut short (inverse.max_duration_s)
+            out[key] = {'error': str(error)}
+            continue
         entry = orbit.as_dict()
         entry['propellant_fraction'] = 1.0 - orbit.final_mass_kg / problem.initial_mass_kg
         out[key] = entry
@@ -290,6 +312,76 @@ def plan_for_scenario(scenario: Any) -> Any:
     config: OptimalScenario = scenario.config
     planner = PlaneChangePlanner(config.planner, scenario.vehicle, scenario.atmosphere)
     return planner.solve(config.planner.delta_i_deg)
+
+
+def closed_loop(scenario: Any, plan: Any, profiles: dict[str, tuple[np.ndarray, np.ndarray]],
+                start_s: float, inverse_config: InverseConfig) -> tuple[Any, Any]:
+    """
+    Return the closed-loop guidance of an optimal pass: (ClosedLoopGuidance, ClosedLoopPlanner).
+
+    The schedule and the law flown start from the plan's window problem (``profiles``, the
+    window start ``start_s`` on the plan's axis, ``inverse_config``); the re-planner is built
+    on the plan's problem and the scenario's planner transcription
+    (:mod:`aeroassist_ros.core.mission.closed_loop`). Shared by the core-only run and the
+    trajectory_planner node.
+    """
+    from .closed_loop import ClosedLoopPlanner
+    from ..planner.problems.plane_change import plane_change_transcription
+    config: OptimalScenario = scenario.config
+    guidance = closed_loop_guidance(config.guidance, plan.profiles, profiles, start_s,
+                                    inverse_config)
+    planner = ClosedLoopPlanner(plan, plane_change_transcription(config.planner.transcription),
+                                config.guidance, start_s)
+    return guidance, planner
+
+
+def closed_loop_guidance(settings: GuidanceSettings, plan_profiles: dict[str, np.ndarray],
+                         profiles: dict[str, tuple[np.ndarray, np.ndarray]], start_s: float,
+                         inverse_config: InverseConfig) -> Any:
+    """
+    Return the :class:`~.closed_loop.ClosedLoopGuidance` of a pass (the schedule, the law).
+
+    ``plan_profiles`` are the open-loop plan's profiles, ``profiles`` its law samples on the
+    window (:func:`pass_problem`); the inverse_simulation node builds it too.
+    """
+    from .closed_loop import ClosedLoopGuidance, exit_time_of
+    steps = int(round(inverse_config.duration_s / inverse_config.step_s))
+    return ClosedLoopGuidance(settings, profiles, exit_time_of(plan_profiles, start_s),
+                              inverse_config.step_s, steps)
+
+
+def replan_histories(records: Sequence[Mapping[str, Any]], plans: Mapping[int, Any],
+                     start_s: float) -> dict[str, np.ndarray]:
+    """
+    Return the ``replan/`` histories of a closed-loop pass (empty when nothing was re-planned).
+
+    ``records`` are the attempts (:meth:`~.closed_loop.ReplanRecord.as_dict`), ``plans`` the
+    accepted re-plans' profiles by plan id. ``replan/record/<field>``: one value per attempt
+    (``plan_id``, ``time_s`` on the plan's axis, ``accepted`` 1 or 0, ``iterations``);
+    ``replan/<profile>``: the samples of every accepted re-plan, one after the other, with its
+    id in ``replan/plan_id`` (the profiles :data:`REPLAN_PROFILE_KEYS`).
+    """
+    if not records:
+        return {}
+    out = {'replan/record/plan_id': np.array([r['plan_id'] for r in records], dtype=float),
+           'replan/record/time_s': np.array([r['time_s'] + start_s for r in records]),
+           'replan/record/accepted': np.array([float(r['accepted']) for r in records]),
+           'replan/record/iterations': np.array([r['iterations'] for r in records],
+                                                dtype=float)}
+    ids = sorted(plans)
+    if ids:
+        lengths = [np.asarray(plans[i]['time_s']).size for i in ids]
+        out['replan/plan_id'] = np.repeat(np.array(ids, dtype=float), lengths)
+        for key in REPLAN_PROFILE_KEYS:
+            out[f'replan/{key}'] = np.concatenate([np.asarray(plans[i][key], dtype=float)
+                                                   for i in ids])
+    return out
+
+
+#: The profiles of each accepted re-plan kept in the histories (``replan/<key>``).
+REPLAN_PROFILE_KEYS = ('time_s', 'altitude_m', 'speed_m_s', 'angle_of_attack_rad',
+                       'bank_angle_rad', 'thrust_N', 'inclination_change_rad',
+                       'wall_temperature_K')
 
 
 def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None] | None = None,
@@ -311,13 +403,34 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
     model = build_model(scenario.vehicle, scenario.atmosphere)
     limits, rates = surface_limits(scenario.vehicle)
     truth_model, truth_state = world_of(scenario, model)
+    hook: Callable[[int, float, np.ndarray], Any] | None = None
+    if config.guidance.enabled:
+        guidance, replanner = closed_loop(scenario, plan, profiles, start, inverse_config)
+
+        def replan_step(k: int, t: float, x: np.ndarray) -> Any:
+            if not guidance.check(k):
+                return None
+            record, _ = replanner.replan(guidance, k, x)
+            return guidance.laws if record.accepted else None
+        hook = replan_step
     run = run_inverse(inverse_config, model, limits, rates, progress, profiles,
-                      truth_model=truth_model, truth_initial_state=truth_state)
+                      truth_model=truth_model, truth_initial_state=truth_state,
+                      guidance=hook)
     histories = from_inverse_run(run, truth_model, scenario.vehicle)
     histories['t'] = histories['t'] + start
     histories['final_time'] = histories['final_time'] + start
     for key, values in plan.profiles.items():
         histories[f'plan/{key}'] = np.asarray(values)
+    impulse = plan.impulses[1].up_east_north_m_s
+    replan_summary = None
+    if config.guidance.enabled:
+        plans = {i: p.profiles for i, p in replanner.plans.items()}
+        histories.update(replan_histories([r.as_dict() for r in guidance.records], plans,
+                                          start))
+        flown = replanner.plans.get(guidance.plan_id)
+        if flown is not None:
+            impulse = flown.impulse_up_east_north_m_s
+        replan_summary = replan_summary_of(guidance, impulse, replanner.replanner.build_time_s)
     inner = summarize(histories, scenario.name, wall_time_s=0.0, vehicle=scenario.vehicle,
                       saturation=run.saturation, step_s=inverse_config.step_s)
     summary = plan.summary()
@@ -335,7 +448,23 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
                                 histories['final_state'], model.earth),
         'exit_guidance': exit_guidance(scenario, histories['final_state'],
                                        float(histories['final_time']),
-                                       plan.impulses[1].up_east_north_m_s, plan.problem,
-                                       truth_model),
+                                       impulse, plan.problem, truth_model),
     })
+    if replan_summary is not None:
+        summary['replan'] = replan_summary
     return histories, summary
+
+
+def replan_summary_of(guidance: Any, impulse: Sequence[float], build_time_s: float
+                      ) -> dict[str, Any]:
+    """
+    Return the ``replan`` part of a closed-loop run's summary.
+
+    The schedule's record (:meth:`~.closed_loop.ClosedLoopGuidance.summary`) with the flown
+    plan's circularization impulse (``exit_guidance.open_loop`` applies it) and the wall time
+    of building the re-plan program [s].
+    """
+    out = guidance.summary()
+    out['flown_impulse_up_east_north_m_s'] = [float(c) for c in impulse]
+    out['build_time_s'] = build_time_s
+    return out

@@ -283,14 +283,20 @@ class OcpSolver:
         return self.nlp.pack(guess)
 
     def solve(self, guess: GuessLike, constants: Mapping[str, float] | None = None,
-              on_iteration: Callable[[IterationReport], Any] | None = None) -> OcpSolution:
+              on_iteration: Callable[[IterationReport], Any] | None = None,
+              initial_state: np.ndarray | None = None,
+              initial_controls: Mapping[int, float] | None = None) -> OcpSolution:
         """
         Run IPOPT from ``guess`` with the given constants (defaults for those not named).
 
         ``on_iteration``, if given, is called with an :class:`IterationReport` at every IPOPT
         iteration (the starting point included); a true return value stops IPOPT at that
         iteration, which then raises :class:`PlannerError` with status
-        ``User_Requested_Stop``.
+        ``User_Requested_Stop``. ``initial_state``, if given, fixes every state at t = 0 to
+        these values (SI, state order) for this solve only: the bounds of the first node are
+        inputs of the built program, so a new initial state needs no rebuild (re-planning from
+        a measured state); ``initial_controls`` (control index -> value, SI) fixes controls of
+        the first control sample the same way.
 
         Raises
         ------
@@ -301,9 +307,20 @@ class OcpSolver:
 
         """
         nlp = self.nlp
-        w0 = self.initial_point(guess)
+        lbw, ubw = nlp.lbw, nlp.ubw
+        if initial_state is not None or initial_controls:
+            lbw, ubw = lbw.copy(), ubw.copy()
+        if initial_state is not None:
+            xs, xo = self.problem.scales('states')
+            first = nlp.state_index[0]
+            lbw[first] = ubw[first] = (np.asarray(initial_state, dtype=float) - xo) / xs
+        for index, value in (initial_controls or {}).items():
+            us, uo = self.problem.scales('controls')
+            position = nlp.control_index[0][index]
+            lbw[position] = ubw[position] = (float(value) - uo[index]) / us[index]
+        w0 = np.clip(self.initial_point(guess), lbw, ubw)
         c = self.problem.constant_vector(constants)
-        args: dict[str, Any] = {'x0': w0, 'lbx': nlp.lbw, 'ubx': nlp.ubw, 'lbg': nlp.lbg,
+        args: dict[str, Any] = {'x0': w0, 'lbx': lbw, 'ubx': ubw, 'lbg': nlp.lbg,
                                 'ubg': nlp.ubg, 'p': c}
         solution = self._run(args, c, on_iteration)
         status, iterations = solution.status, solution.iterations

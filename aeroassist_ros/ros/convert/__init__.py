@@ -51,7 +51,8 @@ from .navsat import (ecef_from_geodetic, geodetic_from_ecef, navsat_codec, navsa
                      NAVSAT_VALUES, navsat_values, position_from_navsat, WGS84_A_M, WGS84_E2,
                      WGS84_F)
 from .plans import (plan_feedback, plan_profile, plan_request_from_goal, plan_result,
-                    plan_summary_from_summary, plan_trajectory, PlanRequest)
+                    plan_summary_from_summary, plan_trajectory, PlanRequest,
+                    replan_of_trajectory, replan_trajectory)
 from .profiles import joint_trajectory_from_profile, profile_from_joint_trajectory, ProfileSeries
 from .stamps import (clock_from_seconds, duration_from_seconds, nanoseconds_from_seconds,
                      nanoseconds_from_time, NS_PER_S, seconds_from_duration,
@@ -90,7 +91,7 @@ __all__ = [
     'STATUS_LEVELS', 'NodeStatus', 'diagnostic_array_from_status', 'status_from_diagnostic_array',
     'check_rotation', 'finite_array', 'finite_scalar', 'finite_vector3',
     'PlanRequest', 'plan_request_from_goal', 'plan_feedback', 'plan_summary_from_summary',
-    'plan_profile', 'plan_trajectory', 'plan_result',
+    'plan_profile', 'plan_trajectory', 'plan_result', 'replan_of_trajectory', 'replan_trajectory',
     'VEHICLE_STATE_FIELDS', 'VEHICLE_CONTROLS_FIELDS', 'THRUST_MODES', 'VehicleStateCodec',
     'vehicle_state_codec', 'vehicle_state_message', 'values_of_vehicle_state',
     'VehicleControlsCodec', 'vehicle_controls_codec',

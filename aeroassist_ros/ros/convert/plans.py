@@ -9,11 +9,14 @@ the settings the goal gives; 0 or "" keeps the configured value); an IPOPT itera
 (:class:`~aeroassist_ros.core.planner.solve.IterationReport`) becomes a feedback message; the
 planner's summary (``PlaneChangeResult.summary()``, the keys of ``summary.json``) becomes an
 ``aeroassist_msgs/PlanSummary`` (SI: radians, W/m^2), and the plan's profile the
-``trajectory_msgs/JointTrajectory`` of ``guidance/profile`` (:func:`plan_profile`).
+``trajectory_msgs/JointTrajectory`` of ``guidance/profile`` (:func:`plan_profile`); a re-plan of
+the closed loop is one too, with its id and the sim time from which it holds
+(:func:`replan_trajectory`).
 """
 
 from __future__ import annotations
 
+import array
 from collections.abc import Mapping
 import dataclasses
 import math
@@ -22,12 +25,15 @@ from typing import Any
 from aeroassist_msgs.action import PlanPlaneChange
 from aeroassist_msgs.msg import PlanSummary
 import numpy as np
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from .profiles import joint_trajectory_from_profile
-from ..contract import plan_to_joints
+from .profiles import joint_trajectory_from_profile, profile_from_joint_trajectory
+from .stamps import seconds_from_time, time_from_seconds
+from ..contract import plan_from_joints, PLAN_ID_JOINT, plan_to_joints
 
 __all__ = ['PlanRequest', 'plan_request_from_goal', 'plan_feedback',
-           'plan_summary_from_summary', 'plan_profile', 'plan_trajectory', 'plan_result']
+           'plan_summary_from_summary', 'plan_profile', 'plan_trajectory', 'plan_result',
+           'replan_trajectory', 'replan_of_trajectory']
 
 #: Largest Delta i_f a goal may ask for [rad] (the planner's range is (0, 90) deg).
 MAX_DELTA_I_RAD = math.pi / 2.0
@@ -179,3 +185,43 @@ def plan_result(success: bool, message: str, summary: Mapping[str, Any] | None =
     if profiles is not None:
         result.profile = plan_trajectory(profiles)
     return result
+
+
+def replan_trajectory(plan_id: int, valid_from_s: float,
+                      profiles: Mapping[str, np.ndarray] | None) -> Any:
+    """
+    ``guidance/profile`` of a closed-loop re-plan: its plan id, from when it holds, its pass.
+
+    The joints of :func:`plan_profile` (the re-plan's profiles, the pass from its switch on,
+    on the plan's time axis) plus :data:`~aeroassist_ros.ros.contract.PLAN_ID_JOINT` (the id at
+    every point); ``header.stamp`` is the sim time from which it is flown (``valid_from_s``
+    [s]). A re-plan that failed (``profiles`` None: the plan flown is kept) has the id joint
+    alone, one point.
+    """
+    if profiles is None:
+        msg = JointTrajectory()
+        msg.header.stamp = time_from_seconds(valid_from_s)
+        msg.joint_names = [PLAN_ID_JOINT]
+        point = JointTrajectoryPoint()
+        point.positions = array.array('d', [float(plan_id)])
+        msg.points = [point]
+        return msg
+    profile: dict[str, Any] = dict(plan_profile(profiles))
+    t = np.asarray(profiles['time_s'], dtype=float)
+    profile[PLAN_ID_JOINT] = (t, np.full(t.size, float(plan_id)), None)
+    return joint_trajectory_from_profile(profile, stamp_s=valid_from_s)
+
+
+def replan_of_trajectory(msg: Any) -> tuple[int, float, dict[str, np.ndarray] | None]:
+    """
+    ``(plan id, valid from [s], plan profiles or None)`` of a ``guidance/profile`` message.
+
+    The open-loop plan (no id joint) is plan 0; a failed re-plan has no profiles.
+    """
+    series = profile_from_joint_trajectory(msg)
+    valid_from = seconds_from_time(msg.header.stamp)
+    if PLAN_ID_JOINT not in series:
+        return 0, valid_from, plan_from_joints({j: s.values for j, s in series.items()})
+    plan_id = int(series[PLAN_ID_JOINT].values[0])
+    joints = {j: s.values for j, s in series.items() if j != PLAN_ID_JOINT}
+    return plan_id, valid_from, plan_from_joints(joints) if joints else None

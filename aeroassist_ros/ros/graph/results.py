@@ -23,12 +23,13 @@ from typing import Any
 from .supervisor import RunResult
 from ..contract import plan_from_joints
 from ...bags.histories import read_graph_bag
-from ...core.mission.optimal import exit_guidance, pass_problem, pass_summary
+from ...core.mission.optimal import (exit_guidance, pass_problem, pass_summary,
+                                     replan_histories)
 from ...core.mission.scenarios import Scenario
 from ...core.mission.summary import summarize
 
 __all__ = ['GraphRunError', 'conclude', 'node_report', 'optimal_problem', 'optimal_summary',
-           'status_number']
+           'replan_history', 'replan_summary', 'status_number']
 
 
 class GraphRunError(SystemExit):
@@ -101,13 +102,40 @@ def optimal_summary(inner: dict[str, Any], planner: Any, start: float, config: A
     summary['inverse'] = pass_summary(inner, start, config.duration_s,
                                       scenario.config.inverse.window_dynamic_pressure_Pa,
                                       histories['final_state'])
+    replan = replan_summary(planner)
     if not plan:
         summary['plan'] = 'the planner status carried no plan summary'
     else:
+        impulse = plan['impulses'][1]['up_east_north_m_s']
+        if replan is not None:
+            impulse = replan['flown_impulse_up_east_north_m_s']
         summary['exit_guidance'] = exit_guidance(
-            scenario, histories['final_state'], float(histories['final_time']),
-            plan['impulses'][1]['up_east_north_m_s'])
+            scenario, histories['final_state'], float(histories['final_time']), impulse)
+    if replan is not None:
+        summary['replan'] = replan
     return summary
+
+
+def replan_summary(planner: Any) -> dict[str, Any] | None:
+    """Return the closed loop's ``replan`` summary from the trajectory_planner's status."""
+    if planner is None or 'replan_summary' not in planner.values:
+        return None
+    return json.loads(planner.values['replan_summary'])
+
+
+def replan_history(planner: Any, replans: list[dict[str, Any]], start_s: float
+                   ) -> dict[str, Any]:
+    """Return the ``replan/`` histories of a closed-loop graph run, as the core-only run."""
+    summary = replan_summary(planner)
+    if summary is None:
+        return {}
+    plans = {}
+    for joints in replans:
+        rest = {k: v for k, v in joints.items()
+                if k not in ('plan_id', 'time_from_start', 'valid_from_ns')}
+        if rest:
+            plans[int(joints['plan_id'][0])] = plan_from_joints(rest)
+    return replan_histories(summary['records'], plans, start_s)
 
 
 def conclude(scenario: Scenario, out_dir: Path, bag_dir: Path, result: RunResult,
@@ -147,6 +175,8 @@ def conclude(scenario: Scenario, out_dir: Path, bag_dir: Path, result: RunResult
         histories['final_time'] = histories['final_time'] + start
         for key, values in plan.items():  # the plan, as the core-only run keeps it
             histories[f'plan/{key}'] = values
+        histories.update(replan_history(statuses.get('trajectory_planner'),
+                                        graph_bag.replans, start))
     steps_expected = int(round(config.duration_s / config.step_s))
     completed = result.ok and histories['t'].size == steps_expected
     engine_time = status_number(inverse, 'engine_time_s') or 0.0

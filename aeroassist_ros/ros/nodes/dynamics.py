@@ -24,7 +24,11 @@ section 2 as its :class:`~aeroassist_ros.ros.lockstep.LockstepServer`. For each 
    ``lockstep.reply_timeout_s`` with an error naming the inverse simulation), then integrate
    to t_(k+1) = (k + 1) dt.
 
-The state at t_n (the end of the run) is published and gets no reply. Pacing: with
+With closed-loop guidance (``guidance.replan_period_s`` > 0) the trajectory_planner reads
+``state/vector`` too (the first step waits for it) and the inverse simulation answers a re-plan
+step only once its plan came, so the reply timeout is longer by
+``guidance.replan_max_wall_time_s`` + 30 s. The state at t_n (the end of the run) is published
+and gets no reply. Pacing: with
 ``lockstep.real_time_factor`` > 0 the steps follow the wall clock (settable while running).
 Progress is logged every ``progress_period_s`` of wall time. The run's steps are the methods of
 :class:`DynamicsRun`.
@@ -189,6 +193,24 @@ class DynamicsRun:
         self._started = 0.0
         self._last_progress = 0.0
 
+    @property
+    def _replanning(self) -> bool:
+        guidance = getattr(self.scenario.config, 'guidance', None)
+        return bool(guidance is not None and guidance.enabled)
+
+    def _lockstep(self, config: Any) -> Any:
+        """
+        Return the lockstep settings of the run: closed loop, a reply may wait for a re-plan.
+
+        At a re-plan step the inverse simulation answers once the trajectory_planner's plan
+        came (sim time waits for it), so every reply may take ``guidance.replan_max_wall_time_s``
+        longer (this node does not follow the plans, so it cannot tell the re-plan steps).
+        """
+        if not self._replanning:
+            return config
+        extra = self.scenario.config.guidance.replan_max_wall_time_s + 30.0
+        return config.with_overrides({'reply_timeout_s': config.reply_timeout_s + extra})
+
     def wait_initial_state(self) -> np.ndarray | None:
         """Wait for the trimmed state on ``initial_state``; its 14 states (None on a stop)."""
         gn = self.gn
@@ -204,15 +226,17 @@ class DynamicsRun:
         """Run the lockstep from state ``x`` until the end, a stop or a missing reply."""
         from aeroassist_msgs.msg import VehicleControls, VehicleState
         gn, cfg = self.gn, self.gn.config
-        server = LockstepServer(gn.node, {'controls': VehicleControls}, cfg.lockstep,
-                                stop=gn.stop, raw=True)
-        gn.params.on_change(lambda new: setattr(server, 'config', new.lockstep))
+        server = LockstepServer(gn.node, {'controls': VehicleControls},
+                                self._lockstep(cfg.lockstep), stop=gn.stop, raw=True)
+        gn.params.on_change(lambda new: setattr(server, 'config', self._lockstep(new.lockstep)))
         state_publisher = server.publisher('state/vector', VehicleState)
         for topic in (*VIEW_TOPICS, '/tf_static'):
             gn.publisher(topic)
         recorders = cfg.recorder_subscribers
         try:
-            server.start({state_publisher.topic_name: 1 + recorders,
+            # Closed loop: the trajectory_planner re-plans from the states too.
+            planners = 1 if self._replanning else 0
+            server.start({state_publisher.topic_name: 1 + planners + recorders,
                           server.clock_publisher.topic_name: recorders})
             gn.wait_for_readers(dict.fromkeys((*VIEW_TOPICS, '/tf_static'), recorders))
             gn.publish('/tf_static', self.views.static_transform(x))

@@ -20,6 +20,11 @@ run. Off the critical path (while the dynamics node integrates) it publishes the
 dynamics node will send (see :class:`InverseResponder`). The final state of the run (step =
 number of steps) gets no reply.
 
+Closed loop (``guidance.replan_period_s`` > 0): it follows the core's re-plan schedule
+(:class:`~aeroassist_ros.core.mission.closed_loop.ClosedLoopGuidance`); at a re-plan step it
+waits for that re-plan on ``guidance/profile`` (its ``plan_id``) before answering, then flies
+it from that step on (a prediction made with the laws before is discarded).
+
 Topics (see :mod:`.contract`):
 subscribes ``guidance/profile`` (latched), ``state/vector``; publishes ``initial_state``
 (latched), ``controls``, ``guidance/commands``, ``status``.
@@ -30,15 +35,16 @@ ROS parameters: ``scenario``, ``overrides`` and the scenario's values (see
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 import dataclasses
+import math
 import sys
 import time
 from typing import Any
 
 import numpy as np
 
-from .. import convert
+from .. import convert, runtime
 from ..contract import control_names, SATURATION_LIMITS
 from ..lockstep import LockstepClient, LockstepError
 from ..node import EXIT_OK, GraphNode, LockstepNodeConfig, main as node_main
@@ -120,9 +126,13 @@ class InverseResponder:
     MISSES_TO_GIVE_UP = 10
 
     def __init__(self, engine: InverseSimulation, u0: np.ndarray, model: Any,
-                 integrator: StepIntegrator | None = None) -> None:
+                 integrator: StepIntegrator | None = None,
+                 switch: Callable[[int], bool] | None = None) -> None:
         self.engine = engine
         self.integrator = integrator
+        #: Closed loop: ``switch(k)`` is called at every step before its controls and returns
+        #: True when the laws changed at that step (a re-plan came: see ``_run``).
+        self.switch = switch
         self.speculation_hits = 0
         self.speculation_misses = 0
         #: Set when speculation was given up (the reason, for the log and the status).
@@ -180,6 +190,9 @@ class InverseResponder:
         self._state = values[:14]
         self._excess = float(values[14])
         guess, self._speculation = self._speculation, None
+        if self.switch is not None and self.switch(k) and guess is not None:
+            self.engine.restore(guess.before)  # computed with the laws before the switch
+            guess = None
         if guess is not None and guess.step == k and np.array_equal(guess.values, values):
             result = guess.result
             self.speculation_hits += 1
@@ -283,7 +296,8 @@ def _run(gn: GraphNode) -> int:
     engine, x0, u0 = trimmed_engine(config, model, limits, rates, profiles)
     build_time = time.perf_counter() - started
     integrator = StepIntegrator.for_problem(config, model) if cfg.speculate else None
-    responder = InverseResponder(engine, u0, model, integrator)
+    switch, replans = _closed_loop(gn, scenario, problem, engine)
+    responder = InverseResponder(engine, u0, model, integrator, switch)
     gn.publisher('initial_state')
     gn.publish('initial_state', state_message(x0, 0.0, 0, 0))
     gn.log.info(f'{scenario.name}: engine built and trimmed in {build_time:.2f} s; '
@@ -318,6 +332,8 @@ def _run(gn: GraphNode) -> int:
         client.spin(until=lambda: responder.done, idle_timeout_s=cfg.state_timeout_s)
     finally:
         client.destroy()
+        if replans is not None:
+            replans.destroy()
     level, message, values = _progress(responder)
     gn.values.update(values)
     if responder.done:
@@ -330,6 +346,92 @@ def _run(gn: GraphNode) -> int:
         gn.maybe_report(level, message)
     gn.final = (level, message)
     return EXIT_OK
+
+
+class _Replans:
+    """The closed loop's re-plans as they come on ``guidance/profile`` (:func:`_closed_loop`)."""
+
+    def __init__(self, gn: GraphNode, timeout_s: float) -> None:
+        from trajectory_msgs.msg import JointTrajectory
+        from ..contract import latched_qos
+        self.gn = gn
+        self.timeout_s = timeout_s
+        self._arrived: list[Any] = []
+        self.subscription = gn.node.create_subscription(
+            JointTrajectory, 'guidance/profile', self._arrived.append, latched_qos())
+        self._inbox = runtime.Inbox(gn.node, [self.subscription])
+        gn.stop.on_request(self._inbox.wake)
+
+    def wait(self, plan_id: int, step: int) -> tuple[int, float, Any] | None:
+        """Wait for re-plan ``plan_id``: (id, valid from [s], profiles or None); None: a stop."""
+        deadline = time.monotonic() + self.timeout_s
+        while True:
+            while self._arrived:
+                received = convert.replan_of_trajectory(self._arrived.pop(0))
+                if received[0] == plan_id:
+                    return received
+                if received[0] > plan_id:
+                    raise LockstepError(f'guidance/profile: plan {received[0]} came while '
+                                        f'plan {plan_id} was expected (step {step})')
+            taken = runtime.Inbox.take(self.subscription)
+            if taken is not None:
+                self._arrived.append(taken[0])
+                continue
+            if self.gn.stop.requested:
+                return None
+            if time.monotonic() > deadline:
+                raise LockstepError(f'no re-plan {plan_id} on guidance/profile for step {step} '
+                                    f'within {self.timeout_s:g} s (the trajectory_planner has '
+                                    'stopped or is stuck)')
+            self._inbox.wait(0.1)
+
+    def destroy(self) -> None:
+        """Release the wait set and the subscription."""
+        self._inbox.destroy()
+        self.gn.node.destroy_subscription(self.subscription)
+
+
+def _closed_loop(gn: GraphNode, scenario: Any, problem: Any, engine: InverseSimulation
+                 ) -> tuple[Callable[[int], bool] | None, _Replans | None]:
+    """
+    Return the closed loop's switch of the laws (``InverseResponder.switch``) and its inbox.
+
+    It follows the schedule of the core-only run
+    (:class:`~aeroassist_ros.core.mission.closed_loop.ClosedLoopGuidance`, built from the same
+    plan and window): at a re-plan step k it holds the reply until the trajectory_planner's
+    re-plan of that step came on ``guidance/profile`` (sim time waits for it), then flies it
+    from step k on (or keeps the laws when the re-plan failed).
+    """
+    guidance_settings = getattr(scenario.config, 'guidance', None)
+    if guidance_settings is None or not guidance_settings.enabled or problem.plan is None:
+        return None, None
+    from ...core.mission.closed_loop import exit_time_of, pass_samples, ReplanRecord
+    from ...core.mission.optimal import closed_loop_guidance
+    start = problem.time_offset_s
+    guidance = closed_loop_guidance(guidance_settings, problem.plan, problem.profiles, start,
+                                    problem.config)
+    replans = _Replans(gn, guidance_settings.replan_max_wall_time_s + 60.0)
+
+    def switch(k: int) -> bool:
+        if not guidance.check(k):
+            return False
+        plan_id = guidance.next_id
+        received = replans.wait(plan_id, k)
+        if received is None:
+            raise LockstepError(f'stopped by {gn.stop.signal_name} while waiting for re-plan '
+                                f'{plan_id}')
+        profiles = received[2]
+        accepted = profiles is not None
+        record = ReplanRecord(plan_id, k, k * guidance.step_s, 'received' if accepted
+                              else 'failed', accepted, 0, 0.0, math.nan,
+                              exit_time_of(profiles, start) if accepted else math.nan)
+        guidance.apply(record, pass_samples(profiles, start) if accepted else None)
+        if accepted:
+            engine.set_profiles(guidance.laws)
+        gn.log.info(f'step {k}: re-plan {plan_id} '
+                    + ('flown from now on' if accepted else 'failed, the laws are kept'))
+        return accepted
+    return switch, replans
 
 
 def _progress(responder: InverseResponder) -> tuple[str, str, dict[str, Any]]:

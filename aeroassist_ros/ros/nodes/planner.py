@@ -14,6 +14,16 @@ exact rates. Both are transient local, so a subscriber that starts later (the in
 simulation, a recorder, RViz) still gets them. Then it stays up, reporting its status, until it
 is stopped. This is ``mode: run`` (the default, what a graph run starts).
 
+Closed loop (an optimal scenario with ``guidance.replan_period_s`` > 0): after the plan it
+reads ``state/vector`` and, at each re-plan step of the schedule the core-only run follows
+(:mod:`aeroassist_ros.core.mission.closed_loop`), re-plans the rest of the pass from that
+state and publishes the re-plan on ``guidance/profile`` with its ``plan_id`` joint, stamped with
+the sim time from which it is flown (a failed re-plan: the id alone, the plan flown is kept; the
+status says so, WARN). In lockstep the inverse simulation holds its reply to that step until
+the re-plan came, so sim time waits for the solve and the run is the core-only run bit for
+bit. Its status carries ``replan_summary`` (every attempt: id, time, IPOPT status, iterations,
+solve time). A real-time variant (the plan applied after its solve latency) is not built.
+
 With ``mode: serve`` it publishes nothing of a scenario and instead serves the planning action
 ``plan_plane_change`` (aeroassist_msgs/action/PlanPlaneChange,
 :class:`~aeroassist_ros.ros.plan_action.PlanActionServer`) until it is stopped: the planner
@@ -25,6 +35,7 @@ send_goal /plan_plane_change aeroassist_msgs/action/PlanPlaneChange "{delta_i_fi
 --feedback``.
 
 Topics (see :mod:`.contract`):
+subscribes ``state/vector`` (closed loop only);
 publishes ``guidance/profile`` (trajectory_msgs/JointTrajectory: ``joint_names`` are
 output names, ``positions`` values in SI, ``velocities`` rates, ``time_from_start`` the
 time from the start of the run), ``guidance/path`` (nav_msgs/Path in ``earth``, optimal
@@ -44,7 +55,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import convert
+from .. import convert, runtime
 from ..convert import plan_profile
 from ..node import EXIT_OK, GraphNode, GraphNodeConfig, main as node_main
 from ...core.config.params import param
@@ -159,11 +170,99 @@ def _run(gn: GraphNode) -> int:
     gn.log.info(message)
     gn.report('OK', message, scenario=scenario.name, kind=scenario.kind,
               outputs=','.join(profile), samples=samples, plan_time_s=plan_time, **values)
+    guidance = getattr(scenario.config, 'guidance', None)
+    if scenario.kind == 'optimal' and guidance is not None and guidance.enabled:
+        message = _closed_loop(gn, scenario, plan)
     while not gn.stop.requested:
         gn.idle(0.1)
         gn.maybe_report('OK', message)
     gn.final = ('OK', f'stopped by {gn.stop.signal_name} ({message})')
     return EXIT_OK
+
+
+def _closed_loop(gn: GraphNode, scenario: Any, plan: Any) -> str:
+    """
+    Re-plan the pass from the states of ``state/vector`` (closed-loop guidance); the status.
+
+    The same schedule, states and re-planner as the core-only run
+    (:func:`~aeroassist_ros.core.mission.optimal.closed_loop`): at each re-plan step k it
+    re-plans from the state of step k and publishes the plan (or, when it failed, its id
+    alone) on ``guidance/profile``, stamped t_k; the inverse simulation answers step k once it
+    came. Returns when the run's last state came (or on a stop).
+    """
+    from aeroassist_msgs.msg import VehicleState
+    from ..contract import stream_qos
+    from ...core.mission.optimal import closed_loop, pass_problem, replan_summary_of
+    inverse_config, profiles, start = pass_problem(scenario.config.inverse, plan.profiles)
+    guidance, replanner = closed_loop(scenario, plan, profiles, start, inverse_config)
+    codec = convert.vehicle_state_codec()
+    states: list[bytes] = []
+    subscription = gn.node.create_subscription(VehicleState, 'state/vector', states.append,
+                                               stream_qos(), raw=True)
+    impulse = plan.impulses[1].up_east_north_m_s
+    build = replanner.replanner.build_time_s
+    gn.log.info(f'{scenario.name}: closed loop, a re-plan every '
+                f'{guidance.settings.replan_period_s:g} s of the pass (program built in '
+                f'{build:.2f} s)')
+
+    def summary_values() -> dict[str, Any]:
+        flown = replanner.plans.get(guidance.plan_id)
+        out = replan_summary_of(guidance, flown.impulse_up_east_north_m_s if flown is not None
+                                else impulse, build)
+        return {'replan_summary': json.dumps(out, allow_nan=False, default=_finite),
+                'replans': out['attempts'], 'replans_failed': out['failed'],
+                'flown_plan_id': guidance.plan_id}
+
+    message = f'closed loop: waiting for the states of {scenario.name}'
+    gn.report('OK', message, **summary_values())
+    finished = False
+    inbox = runtime.Inbox(gn.node, [subscription])
+    gn.stop.on_request(inbox.wake)
+    served = time.monotonic()
+    try:
+        while not gn.stop.requested and not finished:
+            inbox.wait(0.05)
+            while True:  # direct takes: thousands of states per second, in order
+                taken = runtime.Inbox.take(subscription)
+                if taken is None:
+                    break
+                states.append(taken[0])
+            if time.monotonic() - served > 0.1:  # parameters, and the status when due
+                served = time.monotonic()
+                gn.spin_once(0.0)
+                gn.maybe_report('OK', message)
+            while states and not finished:
+                _, values = codec.values(states.pop(0), 'state/vector')
+                k = int(values[15])
+                if k >= guidance.steps:
+                    finished = True
+                    break
+                if not guidance.check(k):
+                    continue
+                gn.sim_time_s = k * guidance.step_s
+                record, solved = replanner.replan(guidance, k, values[:14])
+                gn.publish('guidance/profile', convert.replan_trajectory(
+                    record.plan_id, record.time_s, solved.profiles if solved else None))
+                message = (f're-plan {record.plan_id} at t = {record.time_s:g} s: '
+                           f'{record.status} after {record.iterations} iterations in '
+                           f'{record.solve_time_s:.2f} s'
+                           + ('' if record.accepted else ', the plan flown is kept'))
+                (gn.log.info if record.accepted else gn.log.warning)(message)
+                gn.report('OK' if record.accepted else 'WARN', message, **summary_values())
+    finally:
+        inbox.destroy()
+        gn.node.destroy_subscription(subscription)
+    level = 'WARN' if any(not r.accepted for r in guidance.records) else 'OK'
+    message = (f'closed loop done: {len(guidance.records)} re-plans, flown plan '
+               f'{guidance.plan_id}')
+    gn.report(level, message, **summary_values())
+    return message
+
+
+def _finite(value: Any) -> Any:
+    """JSON of numpy numbers (NaN becomes null)."""
+    number = float(value)
+    return number if np.isfinite(number) else None
 
 
 def _serve(gn: GraphNode, scenario: Any) -> int:

@@ -62,17 +62,20 @@ from __future__ import annotations
 
 from .config import GuessSettings, load_plane_change_config, PlaneChangeConfig
 from .guess import heat_limited_altitude, max_lift_to_drag, plane_change_guess
-from .planner import GUESS_VARIANTS, PlaneChangePlanner, PlaneChangeUnreachable, WarmStartSolver
+from .planner import (GUESS_VARIANTS, plane_change_transcription, PlaneChangePlanner,
+                      PlaneChangeUnreachable, WarmStartSolver)
 from .problem import (aero_forces, CONSTANT_NAMES, CONTROL_NAMES, CORRECTION_NAMES,
                       FLIGHT_CONTROL_NAMES, FLIGHT_STATES, PARAMETER_NAMES, plane_change_problem,
                       PlaneChangeProblem, STATE_NAMES)
+from .replan import GuidanceSettings, replan_problem, Replanner, ReplanSolution
 from .result import (Impulse, PlaneChangeResult, PROFILE_UNITS, ReintegrationCheck, ThrustArc,
                      write_plan)
 
 __all__ = ['CONSTANT_NAMES', 'CONTROL_NAMES', 'CORRECTION_NAMES', 'FLIGHT_CONTROL_NAMES',
-           'FLIGHT_STATES', 'GUESS_VARIANTS', 'GuessSettings', 'Impulse', 'PARAMETER_NAMES',
-           'PROFILE_UNITS', 'PlaneChangeConfig', 'PlaneChangePlanner', 'PlaneChangeProblem',
-           'PlaneChangeResult', 'PlaneChangeUnreachable', 'ReintegrationCheck', 'STATE_NAMES',
-           'ThrustArc', 'WarmStartSolver', 'aero_forces', 'heat_limited_altitude',
-           'load_plane_change_config', 'max_lift_to_drag', 'plane_change_guess',
-           'plane_change_problem', 'write_plan']
+           'FLIGHT_STATES', 'GUESS_VARIANTS', 'GuessSettings', 'GuidanceSettings', 'Impulse',
+           'PARAMETER_NAMES', 'PROFILE_UNITS', 'PlaneChangeConfig', 'PlaneChangePlanner',
+           'PlaneChangeProblem', 'PlaneChangeResult', 'PlaneChangeUnreachable',
+           'ReintegrationCheck', 'Replanner', 'ReplanSolution', 'STATE_NAMES', 'ThrustArc',
+           'WarmStartSolver', 'aero_forces', 'heat_limited_altitude', 'load_plane_change_config',
+           'max_lift_to_drag', 'plane_change_guess', 'plane_change_problem',
+           'plane_change_transcription', 'replan_problem', 'write_plan']

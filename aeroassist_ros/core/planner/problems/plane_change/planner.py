@@ -68,6 +68,20 @@ class WarmStartSolver(OcpSolver):
         return solution
 
 
+def plane_change_transcription(s: TranscriptionSettings) -> Any:
+    """Return the transcription of ``s`` (see :meth:`PlaneChangePlanner.transcription`)."""
+    from ...radau_linear import LinearControlRadau
+    from ...transcription import MultipleShooting
+    if s.method == 'multiple_shooting' and s.control != 'linear':
+        raise ConfigError('transcription.control: the plane-change planner needs linear '
+                          f'controls (the parametrization it re-integrates), got '
+                          f'{s.control!r}')
+    graph = 'MX' if s.symbolic == 'auto' else s.symbolic
+    if s.method == 'radau':
+        return LinearControlRadau(s.intervals, s.degree, symbolic=graph)
+    return MultipleShooting(s.intervals, s.substeps, 'linear', symbolic=graph)
+
+
 #: The documented family of starting guesses of the multi-start, in the order they are tried
 #: (``guess.starts`` takes the first ones): overrides of :class:`GuessSettings`.
 GUESS_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
@@ -142,17 +156,7 @@ class PlaneChangePlanner:
         an SX graph of this aerodynamic model takes seconds to build and is not faster to
         evaluate.
         """
-        from ...radau_linear import LinearControlRadau
-        from ...transcription import MultipleShooting
-        s = settings or self.config.transcription
-        if s.method == 'multiple_shooting' and s.control != 'linear':
-            raise ConfigError('transcription.control: the plane-change planner needs linear '
-                              f'controls (the parametrization it re-integrates), got '
-                              f'{s.control!r}')
-        graph = 'MX' if s.symbolic == 'auto' else s.symbolic
-        if s.method == 'radau':
-            return LinearControlRadau(s.intervals, s.degree, symbolic=graph)
-        return MultipleShooting(s.intervals, s.substeps, 'linear', symbolic=graph)
+        return plane_change_transcription(settings or self.config.transcription)
 
     def solver(self, settings: TranscriptionSettings | None = None,
                ipopt: IpoptSettings | None = None) -> Any:

@@ -450,3 +450,15 @@ def aero_forces(problem: PlaneChangeProblem, x: Any, alpha: Any) -> tuple[Any, A
     c_l, c_d = lift_drag_coefficients(aerodynamic_coefficients(aero, cond, alpha, 0.0), alpha)
     qs = cond.dynamic_pressure_Pa * aero.reference_area_m2
     return qs * c_l, qs * c_d
+
+
+def circularization_of(x: Any, heading: Any, target_radius_m: float, earth: Earth
+                       ) -> dict[str, Any]:
+    """
+    Exit state -> apoapsis -> impulse into the circular target orbit (numeric or symbolic).
+
+    The closed form of the plane-change problem's exit conditions (apoapsis radius, impulse,
+    ``plane_cosine`` = cos(heading) cos(N_a)) for an exit state ``x`` (V, gamma, psi_v, N, E,
+    R, m) and the heading of the circular velocity, for problems built on it (the re-plan).
+    """
+    return _circularization(x, heading, target_radius_m, earth)

@@ -51,7 +51,7 @@ from ....earth.orbits import orbital_elements
 _FLIGHT = len(POINT_MASS_STATES)
 
 __all__ = ['Impulse', 'PlaneChangeResult', 'PROFILE_UNITS', 'ReintegrationCheck', 'ThrustArc',
-           'assemble_result', 'reintegrate', 'write_plan']
+           'assemble_result', 'merge_times', 'pass_outputs', 'reintegrate', 'write_plan']
 
 #: Names and units of the arrays of ``profiles.npz``.
 PROFILE_UNITS: dict[str, str] = {
@@ -548,3 +548,19 @@ def reintegrate(result: PlaneChangeResult, check_step_s: float = 1.0,
         wall_temperature_limit_K=result.constants['wall_temperature_limit_K'],
         radius_tolerance_m=radius_tolerance_m, eccentricity_tolerance=eccentricity_tolerance,
         inclination_tolerance_deg=inclination_tolerance_deg, samples=int(samples.size))
+
+
+def pass_outputs(problem: PlaneChangeProblem, states: np.ndarray, controls: np.ndarray,
+                 ld_max: bool = False) -> dict[str, np.ndarray]:
+    """
+    Heating, Mach, Kn, dynamic pressure, L/D and inclinations at point-mass samples.
+
+    ``states`` (n, 7) and ``controls`` (n, 3: alpha, sigma, T) SI; the profile keys of
+    :data:`PROFILE_UNITS` (``max_lift_to_drag`` NaN unless ``ld_max``).
+    """
+    return _outputs(problem, states, controls, ld_max)
+
+
+def merge_times(a: np.ndarray, b: np.ndarray, spacing_s: float = 1e-6) -> np.ndarray:
+    """Sorted union of two time grids without points closer than ``spacing_s`` [s]."""
+    return _merge_times(a, b, spacing_s)

@@ -1,0 +1,309 @@
+# Copyright 2026 aeroassist_ros maintainers
+# SPDX-License-Identifier: Apache-2.0
+"""
+Closed-loop guidance of an optimal pass: receding-horizon re-plans from the measured state.
+
+With ``guidance.replan_period_s`` > 0 the pass is re-planned at the steps k_j = round(j P / dt)
+(j = 1, 2, ...; P the period, sim time counted from the window start) while the plan flown
+leaves the atmosphere at least ``guidance.replan_min_remaining_s`` later. A re-plan at step k
+starts from the 6-DOF state at t_k (the measured point-mass state and mass) and from the
+attitude of the law flown (alpha, sigma and their rates at t_k), solved on the planner's model
+(:mod:`aeroassist_ros.core.planner.problems.plane_change.replan`); the inverse simulation flies
+it from step k on (the same step: sim time waits for the re-plan). Re-plan j gets plan id j; a
+re-plan that does not converge keeps the plan flown and is recorded with its IPOPT status.
+
+The law flown after a switch (:func:`switched_laws`): the law before the switch (its samples,
+and its values every ``DENSE_STEP_S`` over the ``DENSE_SPAN_S`` before t_k), then the samples
+of the new plan from t_k on (as dense after t_k), through one cubic B-spline (as every profile
+law). alpha and sigma: the new plan starts at the law's values, rates and accelerations, so the
+law is continuous across t_k with its rate and acceleration (no jump). V: the new plan
+starts at the measured speed, so the samples before the switch are shifted by the speed error at
+t_k: the speed error is reset to zero at each switch (the error feedback then starts again from
+zero, a step of the commanded thrust of the speed bandwidth times the error and mass).
+
+:class:`ClosedLoopGuidance` is the schedule and the law flown, shared by the core-only run and
+the graph's nodes (each holds one and calls :meth:`ClosedLoopGuidance.check` once per step, so
+they agree on every re-plan step); :class:`ClosedLoopPlanner` adds the re-planning (the
+core-only run and the trajectory_planner node).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from ..dynamics.rigid_body import point_mass_state_from_rigid_body
+from ..inverse.laws import profile_expression
+from ..planner.problems.plane_change.replan import (GuidanceSettings, Replanner,
+                                                    ReplanSolution)
+from ..planner.solve import PlannerError
+
+__all__ = ['ClosedLoopGuidance', 'ClosedLoopPlanner', 'DENSE_SPAN_S', 'DENSE_STEP_S',
+           'ReplanRecord', 'SWITCH_GAP_S', 'exit_time_of', 'law_along', 'law_at', 'pass_samples',
+           'switched_laws']
+
+#: Samples of the law before a switch are replaced by the law's values every
+#: ``DENSE_STEP_S`` over the last ``DENSE_SPAN_S`` before it (and the re-plan is sampled as
+#: densely after it), so the spline through both sides has the law's slope at the switch; the
+#: samples before that span closer than ``SWITCH_GAP_S`` to it are dropped [s].
+DENSE_SPAN_S = 20.0
+DENSE_STEP_S = 0.5
+SWITCH_GAP_S = 1.0
+#: The laws a re-plan changes: output -> the plan profile it follows.
+LAW_PROFILES = {'angle_of_attack': 'angle_of_attack_rad', 'bank_angle': 'bank_angle_rad',
+                'speed': 'speed_m_s'}
+
+
+@dataclasses.dataclass(frozen=True)
+class ReplanRecord:
+    """
+    One re-plan attempt.
+
+    Attributes
+    ----------
+    plan_id
+        j of the j-th re-plan (the open-loop plan is 0).
+    step, time_s
+        The step k and its sim time t_k from the window start [s].
+    status
+        IPOPT's return status.
+    accepted
+        Converged: flown from t_k on; else the plan flown is kept.
+    iterations, solve_time_s
+        IPOPT iterations and the wall time of the solve [s].
+    propellant_fraction
+        1 - m_final / m_i the re-plan predicts (NaN when not accepted).
+    exit_time_s
+        Its planned interface exit, sim time from the window start [s] (NaN when not
+        accepted).
+
+    """
+
+    plan_id: int
+    step: int
+    time_s: float
+    status: str
+    accepted: bool
+    iterations: int
+    solve_time_s: float
+    propellant_fraction: float = math.nan
+    exit_time_s: float = math.nan
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain-Python form for JSON (None where a value is NaN)."""
+        return {key: None if isinstance(value, float) and math.isnan(value) else value
+                for key, value in dataclasses.asdict(self).items()}
+
+
+def law_at(samples: tuple[np.ndarray, np.ndarray], t_s: float) -> tuple[float, float, float]:
+    """Value and first and second derivatives at ``t_s`` of the profile law of ``samples``."""
+    values = law_along(samples, np.array([t_s]))
+    return float(values[0, 0]), float(values[1, 0]), float(values[2, 0])
+
+
+def law_along(samples: tuple[np.ndarray, np.ndarray], t_s: np.ndarray) -> np.ndarray:
+    """Rows: value, first and second derivatives of the profile law of ``samples`` at ``t_s``."""
+    t = ca.SX.sym('t')
+    law = profile_expression(samples[0], samples[1], t)
+    rate = ca.jacobian(law, t)
+    function = ca.Function('law_along', [t], [ca.vertcat(law, rate, ca.jacobian(rate, t))])
+    times = np.atleast_1d(np.asarray(t_s, dtype=float))
+    return np.asarray(function.map(times.size)(times[None, :]), dtype=float)
+
+
+def switched_laws(laws: dict[str, tuple[np.ndarray, np.ndarray]],
+                  new: dict[str, tuple[np.ndarray, np.ndarray]], t_switch_s: float
+                  ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """
+    Return the law samples flown after a switch at ``t_switch_s`` (module docstring).
+
+    ``laws`` are the samples flown before, ``new`` the new plan's from ``t_switch_s`` on
+    (output -> (t [s], values), the window's time axis).
+    """
+    out = dict(laws)
+    dense = t_switch_s - DENSE_SPAN_S + DENSE_STEP_S * np.arange(
+        int(round(DENSE_SPAN_S / DENSE_STEP_S)))
+    for name, (t_new, v_new) in new.items():
+        t_old, v_old = laws[name]
+        keep = t_old < dense[0] - SWITCH_GAP_S
+        times = np.concatenate([t_old[keep], dense])
+        old = np.concatenate([v_old[keep], law_along(laws[name], dense)[0]])
+        if name == 'speed':
+            old = old + (float(v_new[0]) - law_at(laws[name], t_switch_s)[0])
+        out[name] = (np.concatenate([times, t_new]), np.concatenate([old, v_new]))
+    return out
+
+
+def pass_samples(profiles: dict[str, np.ndarray], start_s: float
+                 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Return a re-plan's alpha, sigma, V samples on the window axis (``start_s`` its start)."""
+    t = np.asarray(profiles['time_s'], dtype=float)
+    return {name: (t - start_s, np.asarray(profiles[key], dtype=float))
+            for name, key in LAW_PROFILES.items()}
+
+
+def exit_time_of(profiles: dict[str, np.ndarray], start_s: float) -> float:
+    """Planned interface exit of a plan's profiles on the window axis (``start_s``) [s]."""
+    t = np.asarray(profiles['time_s'], dtype=float)
+    return float(np.max(t[np.asarray(profiles['phase']) == 1])) - start_s
+
+
+class ClosedLoopGuidance:
+    """
+    The re-plan schedule and the law flown, for one pass (module docstring).
+
+    Parameters
+    ----------
+    settings
+        The guidance settings.
+    laws
+        The samples of the open-loop plan's laws (output -> (t [s], values), window axis).
+    exit_time_s
+        The open-loop plan's interface exit on the window axis [s].
+    step_s, steps
+        The inverse simulation's step and number of steps.
+
+    """
+
+    def __init__(self, settings: GuidanceSettings,
+                 laws: dict[str, tuple[np.ndarray, np.ndarray]], exit_time_s: float,
+                 step_s: float, steps: int) -> None:
+        self.settings = settings
+        self.laws = dict(laws)
+        self.exit_time_s = float(exit_time_s)
+        self.step_s = step_s
+        self.steps = steps
+        #: Id of the plan flown (0: the open-loop plan) and of the next re-plan attempt.
+        self.plan_id = 0
+        self.next_id = 1
+        self.records: list[ReplanRecord] = []
+
+    def _scheduled_step(self) -> int:
+        return int(round(self.next_id * self.settings.replan_period_s / self.step_s))
+
+    def check(self, step: int) -> bool:
+        """
+        Tell whether step ``step`` is a re-plan step; call once per step, in order.
+
+        True at the scheduled steps (the period, from the window start) while the plan flown
+        leaves the atmosphere at least ``replan_min_remaining_s`` after the step.
+        """
+        if not self.settings.enabled or step >= self.steps or step != self._scheduled_step():
+            return False
+        remaining = self.exit_time_s - step * self.step_s
+        if remaining < self.settings.replan_min_remaining_s:
+            self.next_id = 1 << 62  # no more re-plans: the pass ends on the plan flown
+            return False
+        return True
+
+    def attitude_at(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """
+        Return the law flown at ``t_s``: (alpha, sigma and their rates), their accelerations.
+
+        [rad], [rad/s] and [rad/s^2]: the re-plan's initial attitude states and first controls.
+        """
+        alpha, alpha_rate, alpha_acc = law_at(self.laws['angle_of_attack'], t_s)
+        sigma, sigma_rate, sigma_acc = law_at(self.laws['bank_angle'], t_s)
+        return (np.array([alpha, sigma, alpha_rate, sigma_rate]),
+                np.array([alpha_acc, sigma_acc]))
+
+    def apply(self, record: ReplanRecord,
+              samples: dict[str, tuple[np.ndarray, np.ndarray]] | None) -> None:
+        """
+        Take the outcome of the re-plan due now: fly ``samples`` from its time on (accepted).
+
+        ``samples`` are the new plan's (:func:`pass_samples`), None for a failed re-plan.
+        """
+        self.records.append(record)
+        self.next_id = record.plan_id + 1
+        if record.accepted and samples is not None:
+            self.laws = switched_laws(self.laws, samples, record.time_s)
+            self.plan_id = record.plan_id
+            self.exit_time_s = record.exit_time_s
+
+    def summary(self) -> dict[str, Any]:
+        """Return the ``replan`` part of an optimal run's summary."""
+        times = [r.solve_time_s for r in self.records]
+        accepted = [r for r in self.records if r.accepted]
+        return {
+            'enabled': self.settings.enabled,
+            'period_s': self.settings.replan_period_s,
+            'min_remaining_s': self.settings.replan_min_remaining_s,
+            'attempts': len(self.records), 'accepted': len(accepted),
+            'failed': len(self.records) - len(accepted),
+            'flown_plan_id': self.plan_id,
+            'solve_time_median_s': float(np.median(times)) if times else None,
+            'solve_time_max_s': float(np.max(times)) if times else None,
+            'iterations_median': float(np.median([r.iterations for r in self.records]))
+            if self.records else None,
+            'records': [r.as_dict() for r in self.records],
+        }
+
+
+class ClosedLoopPlanner:
+    """
+    The re-planning side of the closed loop: the planner's model, the warm starts.
+
+    Parameters
+    ----------
+    plan
+        The open-loop plan (a
+        :class:`~aeroassist_ros.core.planner.problems.plane_change.PlaneChangeResult`).
+    transcription
+        The planner's transcription (of ``planner.transcription()``).
+    settings
+        The guidance settings.
+    start_s
+        The window start on the plan's axis [s].
+
+    """
+
+    def __init__(self, plan: Any, transcription: Any, settings: GuidanceSettings,
+                 start_s: float) -> None:
+        self.replanner = Replanner(plan.problem, transcription, settings, plan.constants)
+        self.start_s = float(start_s)
+        self.earth = plan.problem.earth
+        self._previous = plan.solution
+        self._origin_s = float(plan.entry_time_s)
+        self._heading = float(plan.solution.parameters[
+            list(plan.solution.parameter_names).index('circularization_heading_rad')])
+        #: The accepted re-plans by plan id.
+        self.plans: dict[int, ReplanSolution] = {}
+
+    def replan(self, guidance: ClosedLoopGuidance, step: int, x: np.ndarray
+               ) -> tuple[ReplanRecord, ReplanSolution | None]:
+        """
+        Re-plan at ``step`` from the 6-DOF state ``x`` (14 rigid-body states) and apply it.
+
+        Returns the record and the re-plan (None when it failed); ``guidance`` flies it.
+        """
+        t_s = step * guidance.step_s
+        t_plan = self.start_s + t_s
+        measured = point_mass_state_from_rigid_body(np.asarray(x, dtype=float), self.earth)
+        attitude, accelerations = guidance.attitude_at(t_s)
+        initial = np.concatenate([measured, attitude])
+        guess = self.replanner.guess(self._previous, t_plan - self._origin_s, self._heading)
+        plan_id = guidance.next_id
+        started = time.perf_counter()
+        try:
+            solved = self.replanner.solve(t_plan, initial, guess, accelerations)
+        except PlannerError as error:
+            iterate = error.iterate
+            record = ReplanRecord(plan_id, step, t_s, error.status, False, error.iterations,
+                                  iterate.solve_time_s if iterate is not None
+                                  else time.perf_counter() - started)
+            guidance.apply(record, None)
+            return record, None
+        solution = solved.solution
+        record = ReplanRecord(plan_id, step, t_s, solution.status, True, solution.iterations,
+                              solution.solve_time_s, solved.propellant_fraction,
+                              exit_time_of(solved.profiles, self.start_s))
+        guidance.apply(record, pass_samples(solved.profiles, self.start_s))
+        self._previous, self._origin_s, self._heading = solution, t_plan, solved.heading_rad
+        self.plans[plan_id] = solved
+        return record, solved
