@@ -105,10 +105,17 @@ def print_summary(summary: dict[str, Any], out: Path) -> None:
               f'temperature {flown["max_wall_temperature_K"]:.0f} K')
     for key, label in (('open_loop', 'planned impulse'), ('re_planned', 're-planned')):
         orbit = summary.get('exit_guidance', {}).get(key)
-        if orbit:
+        if orbit and 'error' in orbit:
+            print(f'  6-DOF exit, {label}: {orbit["error"]}')
+        elif orbit:
             print(f'  6-DOF exit, {label}: radius error {orbit["radius_error_m"] / 1e3:+.2f} km,'
                   f' Delta i error {orbit["inclination_error_deg"]:+.4f} deg, m_p/m_i = '
                   f'{orbit["propellant_fraction"]:.4f}')
+    replan = summary.get('replan')
+    if isinstance(replan, dict) and replan.get('attempts'):
+        print(f'  re-plans during the pass: {replan["attempts"]} ({replan["failed"]} failed), '
+              f'solve time median {replan["solve_time_median_s"]:.2f} s, worst '
+              f'{replan["solve_time_max_s"]:.2f} s; flown plan {replan["flown_plan_id"]}')
     rate = summary.get('engine_steps_per_s')
     extra = f', inverse engine {rate:.0f} steps/s' if rate else ''
     factor = summary['sim_time_s'] / summary['wall_time_s'] if summary['wall_time_s'] else 0
