@@ -321,7 +321,7 @@ def closed_loop(scenario: Any, plan: Any, profiles: dict[str, tuple[np.ndarray, 
 
     The schedule and the law flown start from the plan's window problem (``profiles``, the
     window start ``start_s`` on the plan's axis, ``inverse_config``); the re-planner is built
-    on the plan's problem and the scenario's planner transcription
+    on the plan's problem and the scenario's planner mesh (graph ``guidance.replan_symbolic``)
     (:mod:`aeroassist_ros.core.mission.closed_loop`). Shared by the core-only run and the
     trajectory_planner node.
     """
@@ -330,7 +330,9 @@ def closed_loop(scenario: Any, plan: Any, profiles: dict[str, tuple[np.ndarray, 
     config: OptimalScenario = scenario.config
     guidance = closed_loop_guidance(config.guidance, plan.profiles, profiles, start_s,
                                     inverse_config)
-    planner = ClosedLoopPlanner(plan, plane_change_transcription(config.planner.transcription),
+    transcription = config.planner.transcription.with_overrides(
+        {'symbolic': config.guidance.replan_symbolic})
+    planner = ClosedLoopPlanner(plan, plane_change_transcription(transcription),
                                 config.guidance, start_s)
     return guidance, planner
 

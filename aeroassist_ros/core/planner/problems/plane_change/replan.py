@@ -69,6 +69,10 @@ class GuidanceSettings(Config):
         1e-3, unit='1', minimum=1e-12, maximum=1.0,
         description='Initial barrier parameter of a re-plan (it starts near the previous '
                     'solution)')
+    replan_symbolic: str = param(
+        'SX', unit='1', choices=('SX', 'MX'),
+        description='Expression graph of the re-plan program: SX takes seconds more to build '
+                    '(once per run) and solves about 3 times faster than MX')
     replan_samples: int = param(
         241, unit='1', minimum=10, maximum=100_000,
         description='Samples of a re-planned pass in its profiles (plus its mesh edges)')
