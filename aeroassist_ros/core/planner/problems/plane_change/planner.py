@@ -51,8 +51,13 @@ class WarmStartSolver(OcpSolver):
                                         'ipopt.warm_start_slack_bound_push': 1e-9})
 
     def solve(self, guess: Any, constants: Mapping[str, float] | None = None,
-              on_iteration: Callable[[IterationReport], Any] | None = None) -> Any:
+              on_iteration: Callable[[IterationReport], Any] | None = None,
+              initial_state: np.ndarray | None = None,
+              initial_controls: Mapping[int, float] | None = None) -> Any:
         """Re-solve from ``guess`` (an OcpSolution of this transcription) and its multipliers."""
+        if initial_state is not None or initial_controls:
+            raise ValueError('WarmStartSolver: a re-solve keeps the bounds of the program (no '
+                             'initial_state or initial_controls)')
         nlp = self.nlp
         w0 = self.initial_point(guess)
         if w0 is not guess.decision and guess.decision.size != w0.size:
