@@ -206,3 +206,29 @@ def test_the_graph_replans_as_the_core_does_bit_for_bit(tmp_path):
     assert without_times(summary['replan']) == without_times(reference['replan'])
     assert summary['exit_guidance'] == reference['exit_guidance']
     assert summary['nodes']['trajectory_planner']['returncode'] == 0
+
+
+@pytest.mark.slow
+def test_the_closed_loop_lands_in_the_nominal_and_the_dispersed_world(plan):
+    """
+    The whole 10 deg pass re-planned every 100 s, then the circularization from the exit.
+
+    Nominal world: the 6-DOF reaches the target orbit (1 km, e < 1e-3, 0.01 deg) for at most 1 %
+    more propellant than the plan. Dispersed world (density +15 %, lift -5 %, entry -0.05 deg):
+    it reaches it too, for less propellant than the open-loop pass with the same exit guidance
+    (0.2493) and a lower peak wall temperature than it (1731 K; the limit, 1666 K, is still
+    exceeded: the re-plans use the planner's atmosphere).
+    """
+    results = {}
+    for name in ('optimal_10deg_closed_loop', 'optimal_10deg_dispersed_closed_loop'):
+        _, summary = run_optimal_scenario(load_scenario(name), plan=plan)
+        replan = summary['replan']
+        assert replan['attempts'] == 16 and replan['failed'] == 0, replan
+        orbit = summary['exit_guidance']['re_planned']
+        assert orbit['lands_in_target'], orbit
+        results[name] = (orbit['propellant_fraction'],
+                         summary['inverse']['max_wall_temperature_K'])
+    nominal, _ = results['optimal_10deg_closed_loop']
+    assert nominal <= 1.01 * plan.propellant_fraction
+    dispersed, wall = results['optimal_10deg_dispersed_closed_loop']
+    assert dispersed < 0.24 and wall < 1731.0
