@@ -51,8 +51,13 @@ class WarmStartSolver(OcpSolver):
                                         'ipopt.warm_start_slack_bound_push': 1e-9})
 
     def solve(self, guess: Any, constants: Mapping[str, float] | None = None,
-              on_iteration: Callable[[IterationReport], Any] | None = None) -> Any:
+              on_iteration: Callable[[IterationReport], Any] | None = None,
+              initial_state: np.ndarray | None = None,
+              initial_controls: Mapping[int, float] | None = None) -> Any:
         """Re-solve from ``guess`` (an OcpSolution of this transcription) and its multipliers."""
+        if initial_state is not None or initial_controls:
+            raise ValueError('WarmStartSolver: a re-solve keeps the bounds of the program (no '
+                             'initial_state or initial_controls)')
         nlp = self.nlp
         w0 = self.initial_point(guess)
         if w0 is not guess.decision and guess.decision.size != w0.size:
@@ -66,6 +71,20 @@ class WarmStartSolver(OcpSolver):
                                f'({solution.status}) after {solution.iterations} iterations',
                                solution.status, solution.iterations, solution)
         return solution
+
+
+def plane_change_transcription(s: TranscriptionSettings) -> Any:
+    """Return the transcription of ``s`` (see :meth:`PlaneChangePlanner.transcription`)."""
+    from ...radau_linear import LinearControlRadau
+    from ...transcription import MultipleShooting
+    if s.method == 'multiple_shooting' and s.control != 'linear':
+        raise ConfigError('transcription.control: the plane-change planner needs linear '
+                          f'controls (the parametrization it re-integrates), got '
+                          f'{s.control!r}')
+    graph = 'MX' if s.symbolic == 'auto' else s.symbolic
+    if s.method == 'radau':
+        return LinearControlRadau(s.intervals, s.degree, symbolic=graph)
+    return MultipleShooting(s.intervals, s.substeps, 'linear', symbolic=graph)
 
 
 #: The documented family of starting guesses of the multi-start, in the order they are tried
@@ -142,17 +161,7 @@ class PlaneChangePlanner:
         an SX graph of this aerodynamic model takes seconds to build and is not faster to
         evaluate.
         """
-        from ...radau_linear import LinearControlRadau
-        from ...transcription import MultipleShooting
-        s = settings or self.config.transcription
-        if s.method == 'multiple_shooting' and s.control != 'linear':
-            raise ConfigError('transcription.control: the plane-change planner needs linear '
-                              f'controls (the parametrization it re-integrates), got '
-                              f'{s.control!r}')
-        graph = 'MX' if s.symbolic == 'auto' else s.symbolic
-        if s.method == 'radau':
-            return LinearControlRadau(s.intervals, s.degree, symbolic=graph)
-        return MultipleShooting(s.intervals, s.substeps, 'linear', symbolic=graph)
+        return plane_change_transcription(settings or self.config.transcription)
 
     def solver(self, settings: TranscriptionSettings | None = None,
                ipopt: IpoptSettings | None = None) -> Any:
