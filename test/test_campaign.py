@@ -131,6 +131,32 @@ def test_a_failed_or_timed_out_run_is_a_record_with_its_reason(tmp_path):
     assert 'duration_s' in record['reason'] and record['index'] == 1
 
 
+def test_a_closed_loop_runs_record_counts_its_re_plans(monkeypatch):
+    """The runs table has the re-plans of a closed-loop pass (and 0 for an open-loop one)."""
+    from aeroassist_ros.core.mission import campaign, optimal
+    orbit = {'radius_error_m': -100.0, 'eccentricity': 1e-5, 'inclination_error_deg': 0.0,
+             'apoapsis_altitude_m': 183e3, 'delta_v_m_s': 56.0, 'propellant_fraction': 0.2183}
+    summaries = [{'propellant_fraction': 0.2179, 'max_tracking_error': {'speed': 0.02},
+                  'inverse': {'max_heat_rate_W_cm2': 35.7, 'max_wall_temperature_K': 1649.0},
+                  'exit_guidance': {'re_planned': orbit, 'open_loop': orbit}}]
+    summaries.append({**summaries[0], 'replan': {'attempts': 16, 'failed': 2}})
+    histories = {'t': np.zeros(1), 'state/altitude': np.zeros(1),
+                 'state/inclination_change': np.zeros(1)}
+    monkeypatch.setattr(campaign, 'plan_once', lambda scenario: None)
+    config = load_campaign('optimal_10deg')
+    outcomes = []
+    for summary in summaries:
+        monkeypatch.setattr(optimal, 'run_optimal_scenario',
+                            lambda scenario, progress, plan, summary=summary: (histories,
+                                                                                summary))
+        record = run_one(RunSpec(config.to_mapping(), 0, 1, sample_overrides(config, 1, 0)))
+        assert record['status'] == 'ok', record['reason']
+        outcomes.append(record['outcome'])
+    assert (outcomes[0]['replans'], outcomes[0]['replans_failed']) == (0, 0)
+    assert (outcomes[1]['replans'], outcomes[1]['replans_failed']) == (16, 2)
+    assert outcomes[1]['success'] and outcomes[1]['lands_in_target']
+
+
 def test_a_small_campaign_on_a_local_cluster_of_two_processes(tmp_path):
     config = _campaign(tmp_path)
     seen = []

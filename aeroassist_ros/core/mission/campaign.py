@@ -301,7 +301,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
 
 def _outcome(summary: Mapping[str, Any], scenario: Any,
              success: SuccessCriteria) -> dict[str, Any]:
-    """Figures of one finished run: orbit errors, propellant, heating margins, success."""
+    """Figures of one finished run: orbit errors, propellant, heating margins, re-plans, success."""
     heating = scenario.vehicle.heating
     flown = summary.get('inverse', summary)
     heat = float(flown['max_heat_rate_W_cm2'])
@@ -331,6 +331,11 @@ def _outcome(summary: Mapping[str, Any], scenario: Any,
             'open_loop_radius_error_m': open_loop['radius_error_m'],
             'open_loop_inclination_error_deg': open_loop['inclination_error_deg'],
             'lands_in_target': lands})
+        # Closed-loop guidance (guidance.replan_period_s): the re-plans made during the pass
+        # and those that failed (the plan flown kept); 0 for an open-loop pass.
+        replan = summary.get('replan') or {}
+        out['replans'] = int(replan.get('attempts', 0))
+        out['replans_failed'] = int(replan.get('failed', 0))
     else:  # a prescribed (inverse) maneuver: no target orbit
         lands = True
         out['propellant_fraction'] = summary['propellant_fraction']
