@@ -146,9 +146,9 @@ def test_a_closed_loop_runs_record_counts_its_re_plans(monkeypatch):
     config = load_campaign('optimal_10deg')
     outcomes = []
     for summary in summaries:
-        monkeypatch.setattr(optimal, 'run_optimal_scenario',
-                            lambda scenario, progress, plan, summary=summary: (histories,
-                                                                                summary))
+        def flown(scenario, progress, plan, summary=summary):
+            return histories, summary
+        monkeypatch.setattr(optimal, 'run_optimal_scenario', flown)
         record = run_one(RunSpec(config.to_mapping(), 0, 1, sample_overrides(config, 1, 0)))
         assert record['status'] == 'ok', record['reason']
         outcomes.append(record['outcome'])

@@ -301,7 +301,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
 
 def _outcome(summary: Mapping[str, Any], scenario: Any,
              success: SuccessCriteria) -> dict[str, Any]:
-    """Figures of one finished run: orbit errors, propellant, heating margins, re-plans, success."""
+    """Figures of a finished run: orbit errors, propellant, heating margins, re-plans, success."""
     heating = scenario.vehicle.heating
     flown = summary.get('inverse', summary)
     heat = float(flown['max_heat_rate_W_cm2'])
