@@ -7,6 +7,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
 from pathlib import Path
 import subprocess
 import sys
@@ -160,8 +161,11 @@ def test_a_closed_loop_runs_record_counts_its_re_plans(monkeypatch):
 def test_a_small_campaign_on_a_local_cluster_of_two_processes(tmp_path):
     config = _campaign(tmp_path)
     seen = []
+    environment = dict(os.environ)
     records = run_campaign(config, 6, 11, tmp_path / 'a', workers=2,
                            on_record=lambda r, done, total: seen.append((done, total)))
+    # Dask's nanny sets OPENBLAS_NUM_THREADS=1 (and more) in this process: given back.
+    assert dict(os.environ) == environment
     assert [r['index'] for r in records] == list(range(6))
     assert all(r['status'] == 'ok' for r in records), [r['reason'] for r in records]
     assert sorted(seen) == [(k, 6) for k in range(1, 7)]

@@ -337,3 +337,33 @@ def test_settings_are_declared_and_validated():
     assert solver.settings.tolerance == 1e-9
     solution = solver.solve(InitialGuess.linear(problem, 1.0))
     assert solution.objective == pytest.approx(4.0, rel=2e-2)
+
+
+def test_ipopt_runs_on_one_blas_thread_whatever_the_environment():
+    """
+    A solver pins CasADi's OpenBLAS to one thread (core.numerics.blas), even when started with 2.
+
+    With two threads the 10 deg plan ends 7e-5 s from its one-thread twin: the pin is what
+    makes a graph run, its core-only run and a campaign run (Dask's workers start with one
+    thread) give the same plan.
+    """
+    import os
+    import subprocess
+    import sys
+    script = ('from aeroassist_ros.core.numerics.blas import casadi_blas_threads\n'
+              'before = casadi_blas_threads()\n'
+              'import test_planner_ocp as t\n'
+              'from aeroassist_ros.core.planner.solve import OcpSolver\n'
+              'OcpSolver(t.double_integrator(final_time=1.0, lagrange=lambda x, u, p: u[0] ** 2),'
+              ' t.TRANSCRIPTIONS["radau"]())\n'
+              'print(before, casadi_blas_threads())\n')
+    env = dict(os.environ, OPENBLAS_NUM_THREADS='2',
+               PYTHONPATH=os.pathsep.join([os.path.dirname(__file__),
+                                           os.environ.get('PYTHONPATH', '')]))
+    done = subprocess.run([sys.executable, '-c', script], capture_output=True, text=True,
+                          env=env, timeout=300)
+    assert done.returncode == 0, done.stderr
+    before, after = done.stdout.split()
+    if before == 'None':
+        pytest.skip('this CasADi has no bundled OpenBLAS')
+    assert (before, after) == ('2', '1')

@@ -176,7 +176,10 @@ def test_the_graph_replans_as_the_core_does_bit_for_bit(tmp_path):
     sets = [arg for item in overrides for arg in ('--set', item)]
     graph = subprocess.run([sys.executable, '-m', 'aeroassist_ros.cli', 'run', 'optimal_10deg',
                             *sets, '--out', str(tmp_path / 'graph'), '--quiet'],
-                           capture_output=True, text=True, timeout=1200, env=dict(os.environ))
+                           capture_output=True, text=True, timeout=1200,
+                           # Its BLAS starts with 2 threads: the same plan only because the
+                           # solvers pin one (core.numerics.blas).
+                           env=dict(os.environ, OPENBLAS_NUM_THREADS='2'))
     assert graph.returncode == 0, graph.stdout + graph.stderr
     run_scenario('optimal_10deg', tmp_path / 'core', overrides)
     mine = read_histories(tmp_path / 'graph' / 'histories.npz')

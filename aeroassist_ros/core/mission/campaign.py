@@ -31,7 +31,8 @@ the workers need this package installed and the same configuration files).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+import contextlib
 import dataclasses
 import json
 import math
@@ -397,7 +398,6 @@ def run_campaign(config: CampaignConfig, runs: int, seed: int, out_dir: str | os
         Local cluster of processes (default) or of threads in this process.
 
     """
-    from dask.distributed import as_completed, Client, LocalCluster
     out = Path(out_dir)
     settings: dict[str, Any] = {'format': FORMAT, 'campaign': config.to_mapping(),
                                 'seed': int(seed)}
@@ -415,34 +415,62 @@ def run_campaign(config: CampaignConfig, runs: int, seed: int, out_dir: str | os
                      cache) for i in todo]
     count = len(done)
     if specs:
-        if scheduler:
-            client, cluster = Client(scheduler), None
-        else:
-            # Processes talk over TCP on the loopback only; threads in-process (no network).
-            where = {'host': '127.0.0.1'} if processes else {}
-            cluster = LocalCluster(n_workers=max(1, int(workers)), threads_per_worker=1,
-                                   processes=processes, dashboard_address=None, **where)
-            client = Client(cluster)
-        try:
-            futures = client.map(run_function, specs, pure=False)
-            for future in as_completed(futures):
-                try:
-                    record = future.result()
-                except Exception as error:  # noqa: B902 (a lost worker fails its run only)
-                    spec = specs[futures.index(future)]
-                    record = {'format': FORMAT, 'index': spec.index, 'seed': spec.seed,
-                              'sampled': spec.sampled, 'status': 'failed', 'outcome': {},
-                              'fan': {}, 'reason': f'{type(error).__name__}: {error}',
-                              'wall_time_s': math.nan}
-                _write_json(out / 'runs' / f'run_{record["index"]:05d}.json', record)
-                count += 1
-                if on_record is not None:
-                    on_record(record, count, runs)
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
+        with _environment_kept():
+            _run_on_dask(specs, runs, count, out, workers, scheduler, on_record, run_function,
+                         processes)
     return [r for r in read_runs(out) if r['index'] < runs]
+
+
+@contextlib.contextmanager
+def _environment_kept() -> Iterator[None]:
+    """
+    Give ``os.environ`` back as it was: Dask's nanny sets OMP/MKL/OPENBLAS_NUM_THREADS=1 in it.
+
+    The nanny writes ``distributed.nanny.pre-spawn-environ`` into the calling process's own
+    environment before it spawns a worker, and leaves it there; a graph run or any child process
+    started later from the same Python session would inherit it.
+    """
+    saved = dict(os.environ)
+    try:
+        yield
+    finally:
+        for key in set(os.environ) - set(saved):
+            del os.environ[key]
+        os.environ.update(saved)
+
+
+def _run_on_dask(specs: list[RunSpec], runs: int, count: int, out: Path, workers: int,
+                 scheduler: str | None, on_record: Callable[..., Any] | None,
+                 run_function: Callable[[RunSpec], dict[str, Any]], processes: bool) -> None:
+    """Run ``specs`` on a local cluster or ``scheduler``, writing each record (run_campaign)."""
+    from dask.distributed import as_completed, Client, LocalCluster
+    if scheduler:
+        client, cluster = Client(scheduler), None
+    else:
+        # Processes talk over TCP on the loopback only; threads in-process (no network).
+        where = {'host': '127.0.0.1'} if processes else {}
+        cluster = LocalCluster(n_workers=max(1, int(workers)), threads_per_worker=1,
+                               processes=processes, dashboard_address=None, **where)
+        client = Client(cluster)
+    try:
+        futures = client.map(run_function, specs, pure=False)
+        for future in as_completed(futures):
+            try:
+                record = future.result()
+            except Exception as error:  # noqa: B902 (a lost worker fails its run only)
+                spec = specs[futures.index(future)]
+                record = {'format': FORMAT, 'index': spec.index, 'seed': spec.seed,
+                          'sampled': spec.sampled, 'status': 'failed', 'outcome': {},
+                          'fan': {}, 'reason': f'{type(error).__name__}: {error}',
+                          'wall_time_s': math.nan}
+            _write_json(out / 'runs' / f'run_{record["index"]:05d}.json', record)
+            count += 1
+            if on_record is not None:
+                on_record(record, count, runs)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def wilson_interval(successes: int, trials: int, z: float = 1.959963984540054

@@ -26,6 +26,7 @@ from .solution import OcpSolution
 from .transcription import (DiscreteProblem, make_transcription, RadauCollocation, Transcription,
                             TranscriptionSettings)
 from ..config.params import Config, param
+from ..numerics.blas import pin_casadi_blas_threads
 
 
 __all__ = ['IpoptSettings', 'IterationReport', 'OcpSolver', 'PlannerError', 'PlannerSettings',
@@ -235,6 +236,7 @@ class OcpSolver:
             nlp.c.numel(), self._report_iteration)
         options = dict(self.settings.ipopt_options(), **(ipopt_options or {}),
                        iteration_callback=self._callback)
+        pin_casadi_blas_threads()  # the same factorizations on every machine (numerics.blas)
         self._solver = ca.nlpsol(name or function_name(f'planner {problem.name}'), 'ipopt',
                                  {'x': nlp.w, 'f': nlp.objective, 'g': nlp.g, 'p': nlp.c},
                                  options)
