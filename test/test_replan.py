@@ -16,7 +16,8 @@ import math
 
 from aeroassist_ros.core.dynamics.rigid_body import point_mass_state_from_rigid_body
 from aeroassist_ros.core.earth.frames import DEFAULT_EARTH
-from aeroassist_ros.core.mission.closed_loop import law_at, switched_laws
+from aeroassist_ros.core.mission.closed_loop import (DensityEstimator, drag_ratio_function,
+                                                     law_at, switched_laws)
 from aeroassist_ros.core.mission.optimal import (pass_problem, plan_for_scenario,
                                                  run_optimal_scenario)
 from aeroassist_ros.core.mission.scenarios import load_scenario
@@ -25,7 +26,7 @@ import numpy as np
 import pytest
 
 SHORT = ['inverse.max_duration_s=60', 'truth.density_scale=1.1', 'truth.lift_scale=0.97']
-REPLAN = ['guidance.replan_period_s=30']
+REPLAN = ['guidance.replan_period_s=30', 'guidance.density_estimate=true']
 
 
 @pytest.fixture(scope='module')
@@ -128,6 +129,93 @@ def test_a_failed_replan_keeps_the_plan_and_the_run_goes_on(plan, open_loop, mon
     for key, values in reference.items():
         np.testing.assert_array_equal(histories[key], values, err_msg=key)
     assert summary['exit_guidance'] == open_summary['exit_guidance']
+
+
+def test_the_density_estimate_measures_the_worlds_density(plan, closed, open_loop):
+    """
+    The drag measured over each step against the planned drag: the world's density scale.
+
+    SHORT's world has 1.1 times the planning density and 0.97 times its lift (which leaves the
+    drag alone): every step's ratio is 1.1 to 0.5 % (the 6-DOF's deflections and sideslip
+    differ from the trimmed plan's), the estimator's filter gives the same, and the re-plan is
+    solved with it. The nominal world's steps give 1 to 1e-4.
+    """
+    scenario, histories, summary = closed
+    function = drag_ratio_function(plan.problem)
+    dt = scenario.config.inverse.step_s
+    x = open_loop[1]['state/x']
+    ratios = np.array([float(function(x[k - 1], x[k], dt)[0]) for k in range(1, x.shape[0])])
+    np.testing.assert_allclose(ratios, 1.1, rtol=5e-3)
+    estimator = DensityEstimator(plan.problem, scenario.config.guidance, dt)
+    for k in range(x.shape[0]):
+        estimator.observe(k, x[k])
+    assert estimator.samples == x.shape[0] - 1
+    assert estimator.scale == pytest.approx(1.1, rel=5e-3)
+    held = estimator.scale
+    estimator.observe(x.shape[0] + 5, x[0])  # not the next step: no difference taken
+    assert estimator.scale == held and estimator.samples == x.shape[0] - 1
+    record = summary['replan']['records'][0]
+    assert record['density_scale'] == pytest.approx(1.1, rel=5e-3)
+    assert histories['replan/record/density_scale'].tolist() == [record['density_scale']]
+    nominal, _ = run_optimal_scenario(load_scenario('optimal_10deg', ['inverse.max_duration_s=5']),
+                                      plan=plan)
+    x = nominal['state/x']
+    ratios = np.array([float(function(x[k - 1], x[k], dt)[0]) for k in range(1, x.shape[0])])
+    np.testing.assert_allclose(ratios, 1.0, atol=1e-4)
+
+
+def test_without_the_density_estimate_a_replan_keeps_the_planning_density(plan):
+    scenario = load_scenario('optimal_10deg',
+                             SHORT + REPLAN + ['guidance.density_estimate=false'])
+    _, summary = run_optimal_scenario(scenario, plan=plan)
+    record = summary['replan']['records'][0]
+    assert record['accepted'] and record['density_scale'] == 1.0
+
+
+def test_a_replan_that_starts_over_a_heating_limit_raises_it_to_the_start_only(plan):
+    """
+    The re-plan's limits: the vehicle's less the margin, raised for a start above them.
+
+    At a hot sample of the plan with the planning density nothing is raised; in an
+    atmosphere 1.1 times denser the wall temperature there is above its limit less the
+    margin: its limit is raised to the start's value plus the headroom (the heat rate, far
+    below its 50 W/cm^2, is not); 2 times denser the start exceeds the vehicle's own limit and
+    the raise stops there.
+    """
+    from aeroassist_ros.core.dynamics.common import flight_condition
+    from aeroassist_ros.core.models.atmosphere.scaled import ScaledAtmosphere
+    from aeroassist_ros.core.planner.problems.plane_change import plane_change_transcription
+    from aeroassist_ros.core.planner.problems.plane_change.replan import (
+        GuidanceSettings, RELAXATION_HEADROOM, Replanner)
+    problem = plan.problem
+    replanner = Replanner(problem, plane_change_transcription(problem.config.transcription),
+                          GuidanceSettings(replan_period_s=100.0, density_estimate=True),
+                          plan.constants)
+    profiles = plan.profiles
+    limit = plan.constants['wall_temperature_limit_K']
+    margin = 1.0 - problem.config.heating_margin
+    # The hottest sample 0.5 % under the bound (samples between collocation points graze it).
+    wall = np.where(profiles['phase'] == 1, profiles['wall_temperature_K'], 0.0)
+    k = int(np.argmax(np.where(wall < 0.995 * margin * limit, wall, 0.0)))
+    x0 = np.array([profiles['speed_m_s'][k], profiles['flight_path_angle_rad'][k],
+                   profiles['heading_rad'][k], profiles['latitude_rad'][k], 0.0,
+                   profiles['altitude_m'][k] + problem.earth.radius_m, profiles['mass_kg'][k],
+                   profiles['angle_of_attack_rad'][k], profiles['bank_angle_rad'][k], 0.0, 0.0])
+    constants = replanner.constants_for(x0, 1.0)
+    assert replanner.relaxed == [] and constants['wall_temperature_limit_K'] == limit
+    constants = replanner.constants_for(x0, 1.1)
+    assert replanner.relaxed == ['wall_temperature']
+    assert constants['heat_rate_limit_W_m2'] == plan.constants['heat_rate_limit_W_m2']
+    condition = flight_condition(ScaledAtmosphere(problem.atmosphere, 1.1), problem.aerodynamics,
+                                 x0[5] - problem.earth.radius_m, x0[0])
+    start = problem.heating.wall_temperature_K(problem.heating.heat_rate_W_m2(
+        condition.density_kg_m3, x0[0], condition.mach, condition.knudsen,
+        condition.temperature_K))
+    assert margin * limit < start < limit
+    assert constants['wall_temperature_limit_K'] * margin == pytest.approx(
+        start * (1.0 + RELAXATION_HEADROOM), rel=1e-9)
+    constants = replanner.constants_for(x0, 2.0)
+    assert constants['wall_temperature_limit_K'] == pytest.approx(limit / margin, rel=1e-15)
 
 
 def test_switched_laws_keep_the_past_and_reset_the_speed_error():

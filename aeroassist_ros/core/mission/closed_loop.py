@@ -37,15 +37,17 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from ..dynamics.rigid_body import point_mass_state_from_rigid_body
+from ..dynamics.rigid_body import point_mass_state_from_rigid_body, rigid_body_loads
+from ..earth.attitude import aerodynamic_angles, dcm_from_quaternion
 from ..inverse.laws import profile_expression
+from ..planner.problems.plane_change.problem import aero_forces, PlaneChangeProblem
 from ..planner.problems.plane_change.replan import (GuidanceSettings, Replanner,
                                                     ReplanSolution)
 from ..planner.solve import PlannerError
 
 __all__ = ['ClosedLoopGuidance', 'ClosedLoopPlanner', 'DENSE_SPAN_S', 'DENSE_STEP_S',
-           'ReplanRecord', 'SWITCH_GAP_S', 'exit_time_of', 'law_along', 'law_at', 'pass_samples',
-           'switched_laws']
+           'DensityEstimator', 'ReplanRecord', 'SWITCH_GAP_S', 'drag_ratio_function',
+           'exit_time_of', 'law_along', 'law_at', 'pass_samples', 'switched_laws']
 
 #: Samples of the law before a switch are replaced by the law's values every
 #: ``DENSE_STEP_S`` over the last ``DENSE_SPAN_S`` before it (and the re-plan is sampled as
@@ -81,6 +83,12 @@ class ReplanRecord:
     exit_time_s
         Its planned interface exit, sim time from the window start [s] (NaN when not
         accepted).
+    density_scale
+        The factor on the planning atmosphere's density the re-plan was solved with (the
+        density estimate at t_k; 1 without it) [1].
+    relaxed
+        The heating limits raised to the initial state's values for this re-plan
+        (:meth:`~...planner.problems.plane_change.replan.Replanner.constants_for`).
 
     """
 
@@ -93,10 +101,13 @@ class ReplanRecord:
     solve_time_s: float
     propellant_fraction: float = math.nan
     exit_time_s: float = math.nan
+    density_scale: float = 1.0
+    relaxed: tuple[str, ...] = ()
 
     def as_dict(self) -> dict[str, Any]:
         """Plain-Python form for JSON (None where a value is NaN)."""
-        return {key: None if isinstance(value, float) and math.isnan(value) else value
+        return {key: None if isinstance(value, float) and math.isnan(value)
+                else list(value) if isinstance(value, tuple) else value
                 for key, value in dataclasses.asdict(self).items()}
 
 
@@ -153,6 +164,87 @@ def exit_time_of(profiles: dict[str, np.ndarray], start_s: float) -> float:
     return float(np.max(t[np.asarray(profiles['phase']) == 1])) - start_s
 
 
+def drag_ratio_function(problem: PlaneChangeProblem) -> ca.Function:
+    """
+    Return ``(x_0, x_1, dt) -> (D_measured / D_planned, D_planned / m)`` over one step.
+
+    ``x_0``, ``x_1``: the 14 rigid-body states at the ends of a step of ``dt`` [s]. The mean
+    acceleration (v_1 - v_0) / dt, ECEF, less the vacuum one at the step's midpoint (gravity,
+    Coriolis and centrifugal terms, and the thrust along body x that the mass flow gives,
+    T = -dm/dt c with the planner's exhaust velocity c) is the aerodynamic acceleration; its
+    component against the Earth-relative velocity times the mass is the measured drag. The
+    planned drag is the planning model's (trimmed vehicle, planning atmosphere) at the
+    midpoint's altitude, speed and angle of attack. Their ratio is the density of the world
+    relative to the planning atmosphere's, times the drag coefficient's (the estimate cannot
+    tell them apart, as no drag-based estimate can). The midpoint rule is second order in
+    dt: at dt = 0.1 s its error is far below the drag of the thinnest air the estimate takes.
+    """
+    x_0, x_1, dt = ca.SX.sym('x_0', 14), ca.SX.sym('x_1', 14), ca.SX.sym('dt')
+    r = 0.5 * (x_0[0:3] + x_1[0:3])
+    v = 0.5 * (x_0[3:6] + x_1[3:6])
+    quaternion = 0.5 * (x_0[6:10] + x_1[6:10])
+    dcm_BE = dcm_from_quaternion(quaternion / ca.norm_2(quaternion))
+    mass = 0.5 * (x_0[13] + x_1[13])
+    thrust = (x_0[13] - x_1[13]) / dt * problem.exhaust_velocity_m_s
+    vacuum, _ = rigid_body_loads(r, v, dcm_BE, mass, ca.vertcat(thrust, 0.0, 0.0, 0.0),
+                                 earth=problem.earth)
+    aerodynamic = (x_1[3:6] - x_0[3:6]) / dt - vacuum
+    speed = ca.norm_2(v)
+    measured = -mass * ca.dot(aerodynamic, v) / speed
+    _, alpha, _ = aerodynamic_angles(dcm_BE @ v)
+    state = ca.vertcat(speed, 0.0, 0.0, 0.0, 0.0, ca.norm_2(r), mass)
+    _, planned = aero_forces(problem, state, alpha)
+    return ca.Function('drag_ratio', [x_0, x_1, dt], [measured / planned, planned / mass],
+                       ['x_0', 'x_1', 'dt'], ['ratio', 'planned_drag_m_s2'])
+
+
+class DensityEstimator:
+    """
+    The world's density relative to the planning atmosphere, from the measured drag.
+
+    Each step the drag ratio of :func:`drag_ratio_function` over the step just flown is
+    filtered (first order, time constant ``density_time_constant_s``; the first step it takes
+    sets the estimate) when the planned drag deceleration is at least ``density_min_drag_m_s2``
+    (thinner air is not measured). The estimate starts at 1, stays within [0.5, 2] and is held
+    when no step is taken. A re-plan scales the planning atmosphere's density by it for the
+    rest of the pass (a density bias, as drag-based entry guidance does), so that its heating
+    constraints hold in the world flown and not only in the model. Fed with the states of the
+    6-DOF, in order; a missing step (not k + 1) restarts the difference.
+    """
+
+    #: Bounds of the estimate [1].
+    BOUNDS = (0.5, 2.0)
+
+    def __init__(self, problem: PlaneChangeProblem, settings: GuidanceSettings,
+                 step_s: float) -> None:
+        self.settings = settings
+        self.step_s = float(step_s)
+        self.function = drag_ratio_function(problem)
+        #: The estimate [1] and the number of steps it has taken.
+        self.scale = 1.0
+        self.samples = 0
+        self._previous: tuple[int, np.ndarray] | None = None
+
+    def observe(self, step: int, x: np.ndarray) -> float:
+        """Take the state ``x`` (14 rigid-body states) of step ``step``; return the estimate."""
+        x = np.asarray(x, dtype=float)
+        previous, self._previous = self._previous, (step, x)
+        if previous is None or previous[0] != step - 1:
+            return self.scale
+        ratio, drag = (float(v) for v in self.function(previous[1], x, self.step_s))
+        if not (drag >= self.settings.density_min_drag_m_s2 and math.isfinite(ratio)):
+            return self.scale
+        low, high = self.BOUNDS
+        ratio = min(max(ratio, low), high)
+        if self.samples == 0:
+            self.scale = ratio
+        else:
+            gain = min(1.0, self.step_s / self.settings.density_time_constant_s)
+            self.scale += gain * (ratio - self.scale)
+        self.samples += 1
+        return self.scale
+
+
 class ClosedLoopGuidance:
     """
     The re-plan schedule and the law flown, for one pass (module docstring).
@@ -176,6 +268,8 @@ class ClosedLoopGuidance:
         self.settings = settings
         self.laws = dict(laws)
         self.exit_time_s = float(exit_time_s)
+        #: The open-loop plan's exit [s] (window axis): a re-plan's exit is bounded after it.
+        self.open_loop_exit_time_s = float(exit_time_s)
         self.step_s = step_s
         self.steps = steps
         #: Id of the plan flown (0: the open-loop plan) and of the next re-plan attempt.
@@ -266,7 +360,10 @@ class ClosedLoopPlanner:
     def __init__(self, plan: Any, transcription: Any, settings: GuidanceSettings,
                  start_s: float) -> None:
         self.replanner = Replanner(plan.problem, transcription, settings, plan.constants)
+        self.settings = settings
         self.start_s = float(start_s)
+        #: The density estimate (built at the first :meth:`observe`, from the step).
+        self.density: DensityEstimator | None = None
         self.earth = plan.problem.earth
         self._previous = plan.solution
         self._origin_s = float(plan.entry_time_s)
@@ -274,6 +371,15 @@ class ClosedLoopPlanner:
             list(plan.solution.parameter_names).index('circularization_heading_rad')])
         #: The accepted re-plans by plan id.
         self.plans: dict[int, ReplanSolution] = {}
+
+    def observe(self, guidance: ClosedLoopGuidance, step: int, x: np.ndarray) -> None:
+        """Take the 6-DOF state ``x`` of every step ``step`` (the density estimate)."""
+        if not self.settings.density_estimate:
+            return
+        if self.density is None:
+            self.density = DensityEstimator(self.replanner.problem, self.settings,
+                                            guidance.step_s)
+        self.density.observe(step, x)
 
     def replan(self, guidance: ClosedLoopGuidance, step: int, x: np.ndarray
                ) -> tuple[ReplanRecord, ReplanSolution | None]:
@@ -289,20 +395,26 @@ class ClosedLoopPlanner:
         initial = np.concatenate([measured, attitude])
         guess = self.replanner.guess(self._previous, t_plan - self._origin_s, self._heading)
         plan_id = guidance.next_id
+        scale = 1.0 if self.density is None else self.density.scale
         started = time.perf_counter()
         try:
-            solved = self.replanner.solve(t_plan, initial, guess, accelerations)
+            remaining = (guidance.open_loop_exit_time_s + self.settings.replan_max_exit_delay_s
+                         - t_s)
+            solved = self.replanner.solve(t_plan, initial, guess, accelerations, scale,
+                                          remaining)
         except PlannerError as error:
             iterate = error.iterate
             record = ReplanRecord(plan_id, step, t_s, error.status, False, error.iterations,
                                   iterate.solve_time_s if iterate is not None
-                                  else time.perf_counter() - started)
+                                  else time.perf_counter() - started, density_scale=scale,
+                                  relaxed=tuple(self.replanner.relaxed))
             guidance.apply(record, None)
             return record, None
         solution = solved.solution
         record = ReplanRecord(plan_id, step, t_s, solution.status, True, solution.iterations,
                               solution.solve_time_s, solved.propellant_fraction,
-                              exit_time_of(solved.profiles, self.start_s))
+                              exit_time_of(solved.profiles, self.start_s), scale,
+                              tuple(self.replanner.relaxed))
         guidance.apply(record, pass_samples(solved.profiles, self.start_s))
         self._previous, self._origin_s, self._heading = solution, t_plan, solved.heading_rad
         self.plans[plan_id] = solved

@@ -359,7 +359,8 @@ def replan_histories(records: Sequence[Mapping[str, Any]], plans: Mapping[int, A
 
     ``records`` are the attempts (:meth:`~.closed_loop.ReplanRecord.as_dict`), ``plans`` the
     accepted re-plans' profiles by plan id. ``replan/record/<field>``: one value per attempt
-    (``plan_id``, ``time_s`` on the plan's axis, ``accepted`` 1 or 0, ``iterations``);
+    (``plan_id``, ``time_s`` on the plan's axis, ``accepted`` 1 or 0, ``iterations``,
+    ``density_scale`` the density estimate it was solved with);
     ``replan/<profile>``: the samples of every accepted re-plan, one after the other, with its
     id in ``replan/plan_id`` (the profiles :data:`REPLAN_PROFILE_KEYS`).
     """
@@ -369,7 +370,9 @@ def replan_histories(records: Sequence[Mapping[str, Any]], plans: Mapping[int, A
            'replan/record/time_s': np.array([r['time_s'] + start_s for r in records]),
            'replan/record/accepted': np.array([float(r['accepted']) for r in records]),
            'replan/record/iterations': np.array([r['iterations'] for r in records],
-                                                dtype=float)}
+                                                dtype=float),
+           'replan/record/density_scale': np.array([r['density_scale'] for r in records],
+                                                   dtype=float)}
     ids = sorted(plans)
     if ids:
         lengths = [np.asarray(plans[i]['time_s']).size for i in ids]
@@ -410,6 +413,7 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
         guidance, replanner = closed_loop(scenario, plan, profiles, start, inverse_config)
 
         def replan_step(k: int, t: float, x: np.ndarray) -> Any:
+            replanner.observe(guidance, k, x)
             if not guidance.check(k):
                 return None
             record, _ = replanner.replan(guidance, k, x)

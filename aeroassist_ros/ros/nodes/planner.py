@@ -245,6 +245,7 @@ def _closed_loop(gn: GraphNode, scenario: Any, plan: Any) -> str:
                 if k >= guidance.steps:
                     finished = True
                     break
+                replanner.observe(guidance, k, values[:14])
                 if not guidance.check(k):
                     continue
                 gn.sim_time_s = k * guidance.step_s

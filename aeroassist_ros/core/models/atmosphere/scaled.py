@@ -15,6 +15,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..interfaces import AtmosphereModel, AtmosphereProperties
+from ...numerics.ops import is_symbolic
 
 __all__ = ['ScaledAtmosphere']
 
@@ -28,15 +29,18 @@ class ScaledAtmosphere:
     base
         The atmosphere whose density is scaled (any :class:`AtmosphereModel`).
     density_scale
-        The factor k > 0 [1].
+        The factor k > 0 [1], or a CasADi symbol (a constant of a program).
 
     """
 
-    def __init__(self, base: AtmosphereModel, density_scale: float) -> None:
-        if not density_scale > 0.0:
-            raise ValueError(f'density_scale: must be > 0, got {density_scale!r}')
+    def __init__(self, base: AtmosphereModel, density_scale: Any) -> None:
+        if is_symbolic(density_scale):  # a constant of a program (the re-plan's estimate)
+            self.density_scale = density_scale
+        else:
+            if not density_scale > 0.0:
+                raise ValueError(f'density_scale: must be > 0, got {density_scale!r}')
+            self.density_scale = float(density_scale)
         self.base = base
-        self.density_scale = float(density_scale)
 
     def properties(self, altitude_m: Any) -> AtmosphereProperties:
         """Free-stream properties at ``altitude_m`` [m] (float, array or CasADi symbol)."""

@@ -27,6 +27,7 @@ from ....dynamics.propagation import altitude_crossing, propagate, PropagatorCon
 from ....earth.constants import DEG
 from ....earth.frames import DEFAULT_EARTH, Earth
 from ....earth.kepler import apoapsis_state, coast_to_radius, relative_state, state_to_inertial
+from ....models.atmosphere.scaled import ScaledAtmosphere
 from ....models.interfaces import AerodynamicModel, AtmosphereModel
 from ....models.vehicle import Vehicle
 from ....numerics.ops import ops_for
@@ -46,9 +47,13 @@ PARAMETER_NAMES = ('deorbit_up_m_s', 'deorbit_east_m_s', 'deorbit_north_m_s',
 CONSTANT_NAMES = ('delta_i_rad', 'heat_rate_limit_W_m2', 'wall_temperature_limit_K',
                   'thrust_regularization', 'entry_speed_correction_m_s',
                   'entry_flight_path_correction_rad', 'entry_heading_correction_rad',
-                  'entry_latitude_correction_rad', 'apoapsis_radius_correction_m')
+                  'entry_latitude_correction_rad', 'apoapsis_radius_correction_m',
+                  'density_scale')
 #: The coast corrections (drag above the interface), in CONSTANT_NAMES order.
-CORRECTION_NAMES = CONSTANT_NAMES[4:]
+CORRECTION_NAMES = CONSTANT_NAMES[4:9]
+#: Index of the density scale k in the constants: the planning atmosphere's density times k
+#: (1 for a plan; a re-plan's estimate of the world's, :mod:`...mission.closed_loop`).
+DENSITY_SCALE = CONSTANT_NAMES.index('density_scale')
 #: Small speed [m/s] that keeps |Delta v| differentiable at zero.
 _IMPULSE_EPS_M_S = 1e-3
 
@@ -349,17 +354,20 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
     constants = {'delta_i_rad': c.delta_i_deg * DEG, 'heat_rate_limit_W_m2': q_max,
                  'wall_temperature_limit_K': tw_max,
                  'thrust_regularization': c.thrust_regularization,
-                 **dict.fromkeys(CORRECTION_NAMES, 0.0)}
+                 **dict.fromkeys(CORRECTION_NAMES, 0.0), 'density_scale': 1.0}
     margin = 1.0 - c.heating_margin
 
-    def heat_rate(x: Any) -> Any:
-        cond = flight_condition(atmosphere, aero, x[5] - r_e, x[0])
+    def scaled(k: Any) -> AtmosphereModel:
+        return ScaledAtmosphere(atmosphere, k[DENSITY_SCALE])
+
+    def heat_rate(x: Any, k: Any) -> Any:
+        cond = flight_condition(scaled(k), aero, x[5] - r_e, x[0])
         return heat.heat_rate_W_m2(cond.density_kg_m3, x[0], cond.mach, cond.knudsen,
                                    cond.temperature_K)
 
     def dynamics(x: Any, u: Any, p: Any, k: Any) -> Any:
         flight = ca.vertcat(x[FLIGHT_STATES], x[FLIGHT_STATES + 1], u[2])
-        return ca.vertcat(point_mass_rhs(x[:FLIGHT_STATES], flight, prop, aero, atmosphere,
+        return ca.vertcat(point_mass_rhs(x[:FLIGHT_STATES], flight, prop, aero, scaled(k),
                                          earth), x[FLIGHT_STATES + 2], x[FLIGHT_STATES + 3],
                           u[0], u[1])
 
@@ -399,11 +407,11 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
     ]
     path = [
         PathConstraint('heat_rate_W_m2',
-                       lambda x, u, p, k: heat_rate(x) / k[1] - margin, upper=0.0, scale=1e-2,
-                       unit='1'),
+                       lambda x, u, p, k: heat_rate(x, k) / k[1] - margin, upper=0.0,
+                       scale=1e-2, unit='1'),
         PathConstraint('wall_temperature_K',
-                       lambda x, u, p, k: heat.wall_temperature_K(heat_rate(x)) / k[2] - margin,
-                       upper=0.0, scale=1e-2, unit='1'),
+                       lambda x, u, p, k: heat.wall_temperature_K(heat_rate(x, k)) / k[2]
+                       - margin, upper=0.0, scale=1e-2, unit='1'),
     ]
 
     def propellant_fraction(x0: Any, xf: Any, p: Any, tf: Any, k: Any) -> Any:

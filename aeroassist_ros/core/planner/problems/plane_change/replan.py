@@ -43,7 +43,14 @@ from ...solution import OcpSolution
 from ...solve import OcpSolver
 from ....config.params import Config, param
 
-__all__ = ['GuidanceSettings', 'Replanner', 'ReplanSolution', 'replan_problem']
+__all__ = ['GuidanceSettings', 'HEATING_LIMITS', 'RELAXATION_HEADROOM', 'Replanner',
+           'ReplanSolution', 'replan_problem']
+
+#: The heating path constraints of the plane-change problem, in its order, and their limits.
+HEATING_LIMITS = (('heat_rate', 'heat_rate_limit_W_m2'),
+                  ('wall_temperature', 'wall_temperature_limit_K'))
+#: Relative room above the initial value left to a relaxed heating limit [1].
+RELAXATION_HEADROOM = 2e-3
 
 
 @dataclasses.dataclass(frozen=True)
@@ -76,6 +83,22 @@ class GuidanceSettings(Config):
     replan_samples: int = param(
         241, unit='1', minimum=10, maximum=100_000,
         description='Samples of a re-planned pass in its profiles (plus its mesh edges)')
+    replan_max_exit_delay_s: float = param(
+        200.0, unit='s', minimum=0.0, maximum=100_000.0,
+        description='A re-plan leaves the atmosphere at most this long after the open-loop '
+                    'plan does (the inverse-simulated window keeps the open-loop length)')
+    density_estimate: bool = param(
+        False, unit='',
+        description='Re-plan in the planning atmosphere scaled by the density estimated from '
+                    'the measured drag (false: the planning atmosphere as it is)')
+    density_time_constant_s: float = param(
+        10.0, unit='s', minimum=0.1, maximum=10_000.0,
+        description='Time constant of the first-order filter of the measured-to-planned drag '
+                    'ratio (the density estimate)')
+    density_min_drag_m_s2: float = param(
+        0.01, unit='m/s^2', minimum=0.0, maximum=100.0,
+        description='The density estimate takes the steps whose planned drag deceleration '
+                    'is at least this (above: too thin an atmosphere to measure)')
 
     @property
     def enabled(self) -> bool:
@@ -199,12 +222,16 @@ class Replanner:
         self.problem = problem
         self.settings = settings
         self.ocp = replan_problem(problem)
-        self.constants = {name: float(constants[name]) for name in self.ocp.constant_names}
+        defaults = dict(zip(self.ocp.constant_names, self.ocp.constant_defaults.tolist()))
+        self.constants = {name: float(constants.get(name, defaults[name]))
+                          for name in self.ocp.constant_names}
         ipopt = problem.config.ipopt.with_overrides({
             'max_iterations': settings.replan_max_iterations,
             'max_wall_time_s': settings.replan_max_wall_time_s,
             'mu_init': settings.replan_mu_init})
         self.solver = OcpSolver(self.ocp, transcription, ipopt, name='replanner')
+        #: The heating limits the last re-plan raised (:meth:`constants_for`).
+        self.relaxed: list[str] = []
         #: Wall time of building the program and the IPOPT object [s].
         self.build_time_s = time.perf_counter() - started
 
@@ -224,7 +251,9 @@ class Replanner:
                             parameters=np.array([heading_rad]))
 
     def solve(self, start_s: float, initial_state: np.ndarray, guess: InitialGuess,
-              initial_accelerations: np.ndarray | None = None) -> ReplanSolution:
+              initial_accelerations: np.ndarray | None = None,
+              density_scale: float = 1.0,
+              remaining_max_s: float | None = None) -> ReplanSolution:
         """
         Re-plan the pass from ``initial_state`` at ``start_s`` on the plan's axis.
 
@@ -240,6 +269,12 @@ class Replanner:
         initial_accelerations
             d2 alpha/dt2, d2 sigma/dt2 at the switch [rad/s^2] (the law flown's), fixed as the
             first controls, so the attitude is C2 across the switch; None: free.
+        density_scale
+            The factor on the planning atmosphere's density for this re-plan [1] (the
+            estimate of the world's, :class:`~aeroassist_ros.core.mission.closed_loop.
+            DensityEstimator`).
+        remaining_max_s
+            Upper bound of the remaining pass for this re-plan [s] (None: the problem's).
 
         Raises
         ------
@@ -255,12 +290,56 @@ class Replanner:
             u_lo, u_hi = self.ocp.bounds('controls')
             controls = {i: float(np.clip(value, u_lo[i], u_hi[i]))
                         for i, value in enumerate(np.asarray(initial_accelerations)[:2])}
-        solution = self.solver.solve(guess, self.constants, initial_state=x0,
-                                     initial_controls=controls)
-        return self.result(start_s, solution)
+        constants = self.constants_for(x0, density_scale)
+        solution = self.solver.solve(guess, constants, initial_state=x0,
+                                     initial_controls=controls,
+                                     final_time_max_s=remaining_max_s)
+        return self.result(start_s, solution, constants)
 
-    def result(self, start_s: float, solution: OcpSolution) -> ReplanSolution:
-        """Profiles, circularization and propellant of a solved re-plan."""
+    def constants_for(self, initial_state: np.ndarray, density_scale: float = 1.0
+                      ) -> dict[str, float]:
+        """
+        Return the constants of a re-plan from ``initial_state`` with ``density_scale``.
+
+        The heating limits are imposed ``heating_margin`` below the vehicle's. A vehicle that
+        flew a plan in a world denser than that plan's model can start a re-plan above that
+        margin: a program whose first collocation points (seconds later, the attitude fixed
+        at the start) cannot get back under it has no solution, and IPOPT then spends its
+        iterations in restoration. So a limit (less its margin) that the initial state exceeds
+        in the re-plan's model is raised to the initial value plus :data:`RELAXATION_HEADROOM`
+        for this re-plan,
+        never beyond the vehicle's own limit (the margin used up, not exceeded);
+        :attr:`relaxed` names the limits raised (empty: none). Only with the density estimate
+        (``density_estimate``), whose changing scale puts starts over the margin: in the
+        nominal world the raises ratchet up (each re-plan starts a little above the last
+        one's bound), 1658 K against 1649 K measured over the 10 deg pass.
+        """
+        constants = dict(self.constants, density_scale=float(density_scale))
+        self.relaxed = []
+        if not self.settings.density_estimate:
+            return constants
+        margin = 1.0 - self.problem.config.heating_margin
+        vector = self.ocp.constant_vector(constants)
+        values = np.asarray(self.ocp.path(initial_state, np.zeros(self.ocp.nu),
+                                          np.zeros(self.ocp.npar), vector), dtype=float).ravel()
+        for index, (name, key) in enumerate(HEATING_LIMITS):
+            limit = constants[key]
+            value = (values[index] + margin) * limit  # the initial heat rate or temperature
+            if value > margin * limit:
+                constants[key] = min(value * (1.0 + RELAXATION_HEADROOM) / margin,
+                                     limit / margin)
+                self.relaxed.append(name)
+        return constants
+
+    def result(self, start_s: float, solution: OcpSolution,
+               constants: dict[str, float] | None = None) -> ReplanSolution:
+        """
+        Profiles, circularization and propellant of a solved re-plan.
+
+        The heat rate and wall temperature of the profiles are the re-plan's own, in the
+        planning atmosphere scaled by the ``density_scale`` of ``constants`` (the constants
+        it was solved with; default :attr:`constants`).
+        """
         problem = self.problem
         tf = solution.final_time_s
         # Dense after the switch (every 0.5 s over 20 s): the law flown joins the law before
@@ -272,6 +351,15 @@ class Replanner:
         controls = problem.flight_controls(samples, solution.controls_at(tau))
         states = samples[:, :7]
         outputs = pass_outputs(problem, states, controls, False)
+        used = dict(self.constants) if constants is None else constants
+        values = np.asarray(self.ocp.path.map(tau.size)(
+            samples.T, np.zeros((self.ocp.nu, tau.size)), np.zeros(self.ocp.npar),
+            self.ocp.constant_vector(used)), dtype=float)
+        margin = 1.0 - problem.config.heating_margin
+        heating = {key: (values[i] + margin) * used[key]
+                   for i, (_, key) in enumerate(HEATING_LIMITS)}
+        outputs['heat_rate_W_cm2'] = heating['heat_rate_limit_W_m2'] / 1e4
+        outputs['wall_temperature_K'] = heating['wall_temperature_limit_K']
         profiles = {'time_s': start_s + tau, 'phase': np.ones(tau.size),
                     'altitude_m': states[:, 5] - problem.earth.radius_m,
                     'speed_m_s': states[:, 0], 'flight_path_angle_rad': states[:, 1],
