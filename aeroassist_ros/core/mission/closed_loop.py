@@ -360,7 +360,6 @@ class ClosedLoopPlanner:
     def __init__(self, plan: Any, transcription: Any, settings: GuidanceSettings,
                  start_s: float) -> None:
         self.replanner = Replanner(plan.problem, transcription, settings, plan.constants)
-        self.settings = settings
         self.start_s = float(start_s)
         #: The density estimate (built at the first :meth:`observe`, from the step).
         self.density: DensityEstimator | None = None
@@ -374,10 +373,10 @@ class ClosedLoopPlanner:
 
     def observe(self, guidance: ClosedLoopGuidance, step: int, x: np.ndarray) -> None:
         """Take the 6-DOF state ``x`` of every step ``step`` (the density estimate)."""
-        if not self.settings.density_estimate:
+        if not guidance.settings.density_estimate:
             return
         if self.density is None:
-            self.density = DensityEstimator(self.replanner.problem, self.settings,
+            self.density = DensityEstimator(self.replanner.problem, guidance.settings,
                                             guidance.step_s)
         self.density.observe(step, x)
 
@@ -398,8 +397,8 @@ class ClosedLoopPlanner:
         scale = 1.0 if self.density is None else self.density.scale
         started = time.perf_counter()
         try:
-            remaining = (guidance.open_loop_exit_time_s + self.settings.replan_max_exit_delay_s
-                         - t_s)
+            remaining = (guidance.open_loop_exit_time_s
+                         + guidance.settings.replan_max_exit_delay_s - t_s)
             solved = self.replanner.solve(t_plan, initial, guess, accelerations, scale,
                                           remaining)
         except PlannerError as error:

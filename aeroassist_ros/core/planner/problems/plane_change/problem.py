@@ -380,9 +380,7 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
     def deorbit_mass(p: Any) -> Any:
         return m_i * ca.exp(-ca.sqrt(ca.sumsqr(p[0:3]) + _IMPULSE_EPS_M_S ** 2) / exhaust)
 
-    def final_mass(xf: Any, p: Any) -> Any:
-        circ = _circularization(xf, p[3], r_target, earth)
-        return xf[6] * ca.exp(-circ['impulse_magnitude_m_s'] / exhaust)
+    final_mass, exit_boundary = exit_conditions(lambda p: p[3], r_target, earth, exhaust, m_dry)
 
     entry_scales = (('speed', 0, 1.0, 'm/s'), ('flight_path_angle', 1, 1e-4, 'rad'),
                     ('heading', 2, 1e-4, 'rad'), ('latitude', 3, 1e-4, 'rad'))
@@ -394,16 +392,7 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
     boundary += [
         BoundaryConstraint('entry_mass', lambda x0, xf, p, tf, k: x0[6] - deorbit_mass(p),
                            scale=1.0, unit='kg'),
-        BoundaryConstraint(
-            'exit_apoapsis_radius',
-            lambda x0, xf, p, tf, k: _circularization(xf, p[3], r_target, earth)[
-                'apoapsis_radius_m'] + k[8] - r_target, scale=100.0, unit='m'),
-        BoundaryConstraint('final_mass', lambda x0, xf, p, tf, k: final_mass(xf, p) - m_dry,
-                           lower=0.0, upper=math.inf, scale=10.0, unit='kg'),
-        BoundaryConstraint(
-            'target_inclination',
-            lambda x0, xf, p, tf, k: _circularization(xf, p[3], r_target, earth)[
-                'plane_cosine'] - ca.cos(k[0]), scale=1e-4, unit='1'),
+        *exit_boundary,
     ]
     path = [
         PathConstraint('heat_rate_W_m2',
@@ -450,6 +439,42 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
         interface_radius_m=r_ei, diagnostics=diagnostics)
 
 
+def exit_conditions(heading_of: Callable[[Any], Any], target_radius_m: float, earth: Earth,
+                    exhaust_velocity_m_s: float, dry_mass_kg: float
+                    ) -> tuple[Callable[[Any, Any], Any], list[BoundaryConstraint]]:
+    """
+    Return the final mass ``m(x_f, p)`` and the exit boundary constraints of a pass.
+
+    The exit state ``x_f`` (V, gamma, psi_v, N, E, R, m) coasts to its apoapsis, where the
+    impulse into the circular target orbit (heading ``heading_of(p)`` of the static
+    parameters ``p``) costs ``m = m_f exp(-|Delta v| / c)``. The constraints: that apoapsis
+    on the target radius (plus the coast correction, constant 8), the final mass above
+    ``dry_mass_kg``, the target inclination (cos Delta i_f, constant 0). Shared by the plan
+    (heading ``p[3]``) and the re-plan (``p[0]``), numeric or symbolic.
+    """
+    def circularization(xf: Any, p: Any) -> dict[str, Any]:
+        return _circularization(xf, heading_of(p), target_radius_m, earth)
+
+    def final_mass(xf: Any, p: Any) -> Any:
+        return xf[6] * ca.exp(-circularization(xf, p)['impulse_magnitude_m_s']
+                              / exhaust_velocity_m_s)
+
+    constraints = [
+        BoundaryConstraint(
+            'exit_apoapsis_radius',
+            lambda x0, xf, p, tf, k: circularization(xf, p)['apoapsis_radius_m'] + k[8]
+            - target_radius_m, scale=100.0, unit='m'),
+        BoundaryConstraint('final_mass',
+                           lambda x0, xf, p, tf, k: final_mass(xf, p) - dry_mass_kg,
+                           lower=0.0, upper=math.inf, scale=10.0, unit='kg'),
+        BoundaryConstraint(
+            'target_inclination',
+            lambda x0, xf, p, tf, k: circularization(xf, p)['plane_cosine'] - ca.cos(k[0]),
+            scale=1e-4, unit='1'),
+    ]
+    return final_mass, constraints
+
+
 def aero_forces(problem: PlaneChangeProblem, x: Any, alpha: Any) -> tuple[Any, Any]:
     """Lift and drag [N] at state ``x`` and angle of attack ``alpha``, the planned vehicle."""
     from ....dynamics.common import aerodynamic_coefficients, lift_drag_coefficients
@@ -458,15 +483,3 @@ def aero_forces(problem: PlaneChangeProblem, x: Any, alpha: Any) -> tuple[Any, A
     c_l, c_d = lift_drag_coefficients(aerodynamic_coefficients(aero, cond, alpha, 0.0), alpha)
     qs = cond.dynamic_pressure_Pa * aero.reference_area_m2
     return qs * c_l, qs * c_d
-
-
-def circularization_of(x: Any, heading: Any, target_radius_m: float, earth: Earth
-                       ) -> dict[str, Any]:
-    """
-    Exit state -> apoapsis -> impulse into the circular target orbit (numeric or symbolic).
-
-    The closed form of the plane-change problem's exit conditions (apoapsis radius, impulse,
-    ``plane_cosine`` = cos(heading) cos(N_a)) for an exit state ``x`` (V, gamma, psi_v, N, E,
-    R, m) and the heading of the circular velocity, for problems built on it (the re-plan).
-    """
-    return _circularization(x, heading, target_radius_m, earth)

@@ -36,9 +36,9 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from .problem import circularization_of, PlaneChangeProblem
+from .problem import exit_conditions, PlaneChangeProblem
 from .result import merge_times, pass_outputs
-from ...ocp import BoundaryConstraint, InitialGuess, OptimalControlProblem, Variable
+from ...ocp import InitialGuess, OptimalControlProblem, Variable
 from ...solution import OcpSolution
 from ...solve import OcpSolver
 from ....config.params import Config, param
@@ -116,33 +116,16 @@ def replan_problem(problem: PlaneChangeProblem) -> OptimalControlProblem:
     """
     base = problem.ocp
     c = problem.config
-    r_target = problem.target_radius_m
-    earth = problem.earth
     m_i = problem.initial_mass_kg
-    m_dry = problem.vehicle.mass.dry_mass_kg
-    exhaust = problem.exhaust_velocity_m_s
     heading = base.parameters[base.parameter_index('circularization_heading_rad')]
     zeros = ca.DM.zeros(base.npar - 1)
 
     def full(p: Any) -> Any:  # the base program's parameters: no deorbit impulse
         return ca.vertcat(zeros, p[0])
 
-    def final_mass(xf: Any, p: Any) -> Any:
-        circ = circularization_of(xf, p[0], r_target, earth)
-        return xf[6] * ca.exp(-circ['impulse_magnitude_m_s'] / exhaust)
-
-    boundary = [
-        BoundaryConstraint(
-            'exit_apoapsis_radius',
-            lambda x0, xf, p, tf, k: circularization_of(xf, p[0], r_target, earth)[
-                'apoapsis_radius_m'] + k[8] - r_target, scale=100.0, unit='m'),
-        BoundaryConstraint('final_mass', lambda x0, xf, p, tf, k: final_mass(xf, p) - m_dry,
-                           lower=0.0, upper=math.inf, scale=10.0, unit='kg'),
-        BoundaryConstraint(
-            'target_inclination',
-            lambda x0, xf, p, tf, k: circularization_of(xf, p[0], r_target, earth)[
-                'plane_cosine'] - ca.cos(k[0]), scale=1e-4, unit='1'),
-    ]
+    final_mass, boundary = exit_conditions(lambda p: p[0], problem.target_radius_m,
+                                           problem.earth, problem.exhaust_velocity_m_s,
+                                           problem.vehicle.mass.dry_mass_kg)
     return OptimalControlProblem(
         name='aeroassisted_plane_change_replan', states=base.states, controls=base.controls,
         parameters=[heading],
@@ -319,17 +302,32 @@ class Replanner:
         if not self.settings.density_estimate:
             return constants
         margin = 1.0 - self.problem.config.heating_margin
-        vector = self.ocp.constant_vector(constants)
-        values = np.asarray(self.ocp.path(initial_state, np.zeros(self.ocp.nu),
-                                          np.zeros(self.ocp.npar), vector), dtype=float).ravel()
-        for index, (name, key) in enumerate(HEATING_LIMITS):
+        start = self.heating(np.asarray(initial_state, dtype=float)[:, None], constants)
+        for name, key in HEATING_LIMITS:
             limit = constants[key]
-            value = (values[index] + margin) * limit  # the initial heat rate or temperature
+            value = float(start[key][0])  # the initial heat rate or temperature
             if value > margin * limit:
                 constants[key] = min(value * (1.0 + RELAXATION_HEADROOM) / margin,
                                      limit / margin)
                 self.relaxed.append(name)
         return constants
+
+    def heating(self, states: np.ndarray, constants: dict[str, float]) -> dict[str, np.ndarray]:
+        """
+        Heat rate [W/m^2] and wall temperature [K] at ``states`` (11 x n), in the re-plan's model.
+
+        Read back from the program's own path constraints (value / limit - (1 - margin)) with
+        ``constants`` (their limits and density scale), keyed by the limits' constant names
+        (:data:`HEATING_LIMITS`).
+        """
+        n = states.shape[1]
+        values = np.asarray(self.ocp.path.map(n)(states, np.zeros((self.ocp.nu, n)),
+                                                 np.zeros(self.ocp.npar),
+                                                 self.ocp.constant_vector(constants)),
+                            dtype=float)
+        margin = 1.0 - self.problem.config.heating_margin
+        return {key: (values[i] + margin) * constants[key]
+                for i, (_, key) in enumerate(HEATING_LIMITS)}
 
     def result(self, start_s: float, solution: OcpSolution,
                constants: dict[str, float] | None = None) -> ReplanSolution:
@@ -351,13 +349,7 @@ class Replanner:
         controls = problem.flight_controls(samples, solution.controls_at(tau))
         states = samples[:, :7]
         outputs = pass_outputs(problem, states, controls, False)
-        used = dict(self.constants) if constants is None else constants
-        values = np.asarray(self.ocp.path.map(tau.size)(
-            samples.T, np.zeros((self.ocp.nu, tau.size)), np.zeros(self.ocp.npar),
-            self.ocp.constant_vector(used)), dtype=float)
-        margin = 1.0 - problem.config.heating_margin
-        heating = {key: (values[i] + margin) * used[key]
-                   for i, (_, key) in enumerate(HEATING_LIMITS)}
+        heating = self.heating(samples.T, self.constants if constants is None else constants)
         outputs['heat_rate_W_cm2'] = heating['heat_rate_limit_W_m2'] / 1e4
         outputs['wall_temperature_K'] = heating['wall_temperature_limit_K']
         profiles = {'time_s': start_s + tau, 'phase': np.ones(tau.size),
