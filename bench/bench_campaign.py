@@ -44,9 +44,8 @@ def main() -> None:
     parser.add_argument('--duration', type=float, default=600.0,
                         help='simulated time of a run [s] (case 1)')
     args = parser.parse_args()
-    from aeroassist_ros.core.mission.campaign import (load_campaign, run_campaign, run_one,
-                                                      RunSpec, sample_overrides)
-    from dask.distributed import LocalCluster
+    from aeroassist_ros.core.mission.campaign import (load_campaign, local_cluster, run_campaign,
+                                                      run_one, RunSpec, sample_overrides)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / 'bench.yaml'
         path.write_text(CAMPAIGN.format(duration=args.duration), encoding='utf-8')
@@ -58,8 +57,7 @@ def main() -> None:
             # The cluster is started and closed around the campaign, so that the overhead per
             # run is what Dask and the result files cost per run, not the cluster's start-up.
             started = time.perf_counter()
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, host='127.0.0.1')
+            cluster = local_cluster(workers)
             startup = time.perf_counter() - started
             try:
                 started = time.perf_counter()

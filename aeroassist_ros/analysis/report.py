@@ -122,9 +122,7 @@ def _run_section(run: RunData, config: ReportConfig) -> tuple[str, list[Check]]:
         lines += [markdown_table(('circularization', 'apoapsis reached', 'impulses',
                                   'radius error', 'eccentricity', 'Δi error', 'm_p/m_i',
                                   'lands in the target orbit'), exit_rows), '']
-    replan_lines = _replan_lines(summary.get('replan'))
-    if replan_lines:
-        lines += replan_lines
+    lines += _replan_lines(summary.get('replan'))
     tolerances = config.tolerances_si()
     tracking = []
     for name, error in run.tracking_errors().items():

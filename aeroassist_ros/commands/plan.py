@@ -119,12 +119,9 @@ def run_sweep(args: argparse.Namespace, config: Any, vehicles: list[Any]) -> int
                            f'{", ".join(f"{v:g}" for v in values)} deg (IPOPT, continuation)')
             plans = api.sweep(values, vehicle=vehicle, settings=config,
                               check=not args.no_check)
-        results = [p.result for p in plans]
-        fractions[vehicle.name] = np.array([r.propellant_fraction for r in results])
-        landed[vehicle.name] = [bool(r.reintegration is not None and
-                                     r.reintegration.lands_in_target and
-                                     r.reintegration.limits_respected) for r in results]
-        propulsive = np.array([r.propulsive.best.propellant_fraction for r in results])
+        fractions[vehicle.name] = np.array([p.propellant_fraction for p in plans])
+        landed[vehicle.name] = [p.lands for p in plans]
+        propulsive = np.array([p.result.propulsive.best.propellant_fraction for p in plans])
     names = list(fractions)
     with open(out / 'sweep.csv', 'w', encoding='utf-8') as handle:
         handle.write(','.join(['delta_i_deg', 'aeroassisted_fraction', 'propulsive_fraction',

@@ -105,9 +105,7 @@ class CgLevel(EngineBase):
         for block in self.law_slots.values():
             for k in range(block.start, block.stop - 1):
                 law_rate[k] = law_in[k + 1]
-        self._law_eval = BufferedFunction(ca.Function('inverse_law_values', [t], [ca.vertcat(*[
-            ca.vertcat(*_time_derivatives(laws[name], t, self.relative_degree[name] + 1))
-            for name in self.law_names]) if self.law_names else ca.SX(0, 1)]))
+        self._law_eval = self._law_function(laws, t)
 
         residuals: list[ca.SX] = []
         for name in self.cg_outputs:
@@ -360,8 +358,11 @@ class CgLevel(EngineBase):
         """
         self.profiles = dict(profiles)
         t = ca.SX.sym('t')
-        laws = _law_expressions(self.config, t, self.profiles)
-        self._law_eval = BufferedFunction(ca.Function('inverse_law_values', [t], [ca.vertcat(*[
+        self._law_eval = self._law_function(_law_expressions(self.config, t, self.profiles), t)
+
+    def _law_function(self, laws: dict[str, Any], t: ca.SX) -> BufferedFunction:
+        """Return the function t -> the laws' values and derivatives in their slots."""
+        return BufferedFunction(ca.Function('inverse_law_values', [t], [ca.vertcat(*[
             ca.vertcat(*_time_derivatives(laws[name], t, self.relative_degree[name] + 1))
             for name in self.law_names]) if self.law_names else ca.SX(0, 1)]))
 

@@ -229,7 +229,8 @@ def run_inverse(config: InverseConfig, model: RigidBodyModel,
     saturation: dict[str, int] = {}
     engine_time = 0.0
     report_every = max(1, n_steps // 50)
-    law_rows = np.zeros((n_steps, engine.law_values(0.0).size)) if guidance else None
+    law_rows = (np.zeros((n_steps, engine.law_values(0.0).size)) if guidance is not None
+                else None)
     for k in range(n_steps):
         t = k * dt
         states[k] = x

@@ -49,8 +49,8 @@ from ..config.params import Config, ConfigError, load_yaml, param
 from ..config.resources import config_dir
 
 __all__ = ['CampaignConfig', 'Dispersion', 'RunSpec', 'SuccessCriteria', 'campaign_path',
-           'campaign_statistics', 'load_campaign', 'plan_once', 'read_runs', 'run_campaign',
-           'run_one', 'sample_overrides', 'wilson_interval']
+           'campaign_statistics', 'load_campaign', 'local_cluster', 'plan_once', 'read_runs',
+           'run_campaign', 'run_one', 'sample_overrides', 'wilson_interval']
 
 #: Version of the files of a campaign folder (``campaign.json``, ``runs/*.json``).
 FORMAT = 1
@@ -439,18 +439,28 @@ def _environment_kept() -> Iterator[None]:
         os.environ.update(saved)
 
 
+def local_cluster(workers: int, processes: bool = True) -> Any:
+    """
+    Start the campaigns' Dask ``LocalCluster``: ``workers`` single-threaded workers, no dashboard.
+
+    Processes talk over TCP on the loopback only (127.0.0.1); threads run in this process (no
+    network). The caller closes it.
+    """
+    from dask.distributed import LocalCluster
+    where = {'host': '127.0.0.1'} if processes else {}
+    return LocalCluster(n_workers=max(1, int(workers)), threads_per_worker=1,
+                        processes=processes, dashboard_address=None, **where)
+
+
 def _run_on_dask(specs: list[RunSpec], runs: int, count: int, out: Path, workers: int,
                  scheduler: str | None, on_record: Callable[..., Any] | None,
                  run_function: Callable[[RunSpec], dict[str, Any]], processes: bool) -> None:
     """Run ``specs`` on a local cluster or ``scheduler``, writing each record (run_campaign)."""
-    from dask.distributed import as_completed, Client, LocalCluster
+    from dask.distributed import as_completed, Client
     if scheduler:
         client, cluster = Client(scheduler), None
     else:
-        # Processes talk over TCP on the loopback only; threads in-process (no network).
-        where = {'host': '127.0.0.1'} if processes else {}
-        cluster = LocalCluster(n_workers=max(1, int(workers)), threads_per_worker=1,
-                               processes=processes, dashboard_address=None, **where)
+        cluster = local_cluster(workers, processes)
         client = Client(cluster)
     try:
         futures = client.map(run_function, specs, pure=False)

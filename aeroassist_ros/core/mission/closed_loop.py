@@ -41,20 +41,16 @@ from ..dynamics.rigid_body import point_mass_state_from_rigid_body, rigid_body_l
 from ..earth.attitude import aerodynamic_angles, dcm_from_quaternion
 from ..inverse.laws import profile_expression
 from ..planner.problems.plane_change.problem import aero_forces, PlaneChangeProblem
-from ..planner.problems.plane_change.replan import (GuidanceSettings, Replanner,
-                                                    ReplanSolution)
+from ..planner.problems.plane_change.replan import (DENSE_SPAN_S, DENSE_STEP_S,
+                                                    GuidanceSettings, Replanner, ReplanSolution)
 from ..planner.solve import PlannerError
 
 __all__ = ['ClosedLoopGuidance', 'ClosedLoopPlanner', 'DENSE_SPAN_S', 'DENSE_STEP_S',
            'DensityEstimator', 'ReplanRecord', 'SWITCH_GAP_S', 'drag_ratio_function',
            'exit_time_of', 'law_along', 'law_at', 'pass_samples', 'switched_laws']
 
-#: Samples of the law before a switch are replaced by the law's values every
-#: ``DENSE_STEP_S`` over the last ``DENSE_SPAN_S`` before it (and the re-plan is sampled as
-#: densely after it), so the spline through both sides has the law's slope at the switch; the
-#: samples before that span closer than ``SWITCH_GAP_S`` to it are dropped [s].
-DENSE_SPAN_S = 20.0
-DENSE_STEP_S = 0.5
+#: The samples before the dense span (:data:`DENSE_SPAN_S`, :data:`DENSE_STEP_S` of the
+#: re-plan module) closer than this to it are dropped [s].
 SWITCH_GAP_S = 1.0
 #: The laws a re-plan changes: output -> the plan profile it follows.
 LAW_PROFILES = {'angle_of_attack': 'angle_of_attack_rad', 'bank_angle': 'bank_angle_rad',
@@ -370,6 +366,11 @@ class ClosedLoopPlanner:
             list(plan.solution.parameter_names).index('circularization_heading_rad')])
         #: The accepted re-plans by plan id.
         self.plans: dict[int, ReplanSolution] = {}
+
+    def flown_impulse(self, guidance: ClosedLoopGuidance, open_loop: Any) -> Any:
+        """Return the plan flown's circularization impulse: ``open_loop`` until a re-plan is."""
+        flown = self.plans.get(guidance.plan_id)
+        return open_loop if flown is None else flown.impulse_up_east_north_m_s
 
     def observe(self, guidance: ClosedLoopGuidance, step: int, x: np.ndarray) -> None:
         """Take the 6-DOF state ``x`` of every step ``step`` (the density estimate)."""

@@ -53,7 +53,7 @@ from ..planner.problems.plane_change import (GuidanceSettings, load_plane_change
 __all__ = ['OptimalInverseSettings', 'OptimalScenario', 'REPLAN_PROFILE_KEYS', 'closed_loop',
            'closed_loop_guidance', 'inverse_config_for_plan', 'exit_guidance', 'pass_problem',
            'pass_summary', 'plan_for_scenario', 'plan_profiles', 'replan_histories',
-           'replan_summary_of', 'run_optimal_scenario', 'window_of']
+           'guidance_of', 'replan_summary_of', 'run_optimal_scenario', 'window_of']
 
 #: Planner profile -> inverse-simulation output (SI on both sides).
 _PROFILE_OUTPUTS = {'angle_of_attack_rad': 'angle_of_attack', 'bank_angle_rad': 'bank_angle',
@@ -314,6 +314,17 @@ def plan_for_scenario(scenario: Any) -> Any:
     return planner.solve(config.planner.delta_i_deg)
 
 
+def guidance_of(scenario: Any) -> GuidanceSettings | None:
+    """
+    Return a scenario's closed-loop guidance settings, or None when its pass is open loop.
+
+    None for a scenario without ``guidance`` keys (not an optimal one) and for
+    ``guidance.replan_period_s`` = 0 (what the three nodes ask).
+    """
+    settings = getattr(scenario.config, 'guidance', None)
+    return settings if settings is not None and settings.enabled else None
+
+
 def closed_loop(scenario: Any, plan: Any, profiles: dict[str, tuple[np.ndarray, np.ndarray]],
                 start_s: float, inverse_config: InverseConfig) -> tuple[Any, Any]:
     """
@@ -433,9 +444,7 @@ def run_optimal_scenario(scenario: Any, progress: Callable[[float, float], None]
         plans = {i: p.profiles for i, p in replanner.plans.items()}
         histories.update(replan_histories([r.as_dict() for r in guidance.records], plans,
                                           start))
-        flown = replanner.plans.get(guidance.plan_id)
-        if flown is not None:
-            impulse = flown.impulse_up_east_north_m_s
+        impulse = replanner.flown_impulse(guidance, impulse)
         replan_summary = replan_summary_of(guidance, impulse, replanner.replanner.build_time_s)
     inner = summarize(histories, scenario.name, wall_time_s=0.0, vehicle=scenario.vehicle,
                       saturation=run.saturation, step_s=inverse_config.step_s)

@@ -322,8 +322,8 @@ class OcpSolver:
             xs, xo = self.problem.scales('states')
             first = nlp.state_index[0]
             lbw[first] = ubw[first] = (np.asarray(initial_state, dtype=float) - xo) / xs
+        us, uo = self.problem.scales('controls')
         for index, value in (initial_controls or {}).items():
-            us, uo = self.problem.scales('controls')
             position = nlp.control_index[0][index]
             lbw[position] = ubw[position] = (float(value) - uo[index]) / us[index]
         w0 = np.clip(self.initial_point(guess), lbw, ubw)

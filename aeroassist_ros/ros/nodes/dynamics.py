@@ -65,6 +65,7 @@ from ...core.config.params import param
 from ...core.dynamics.outputs import FlightOutputs
 from ...core.inverse.run import StepIntegrator
 from ...core.mission.model import build_model
+from ...core.mission.optimal import guidance_of
 from ...core.mission.truth import world_of
 
 __all__ = ['DynamicsNodeConfig', 'DynamicsRun', 'StateViews', 'main']
@@ -195,8 +196,7 @@ class DynamicsRun:
 
     @property
     def _replanning(self) -> bool:
-        guidance = getattr(self.scenario.config, 'guidance', None)
-        return bool(guidance is not None and guidance.enabled)
+        return guidance_of(self.scenario) is not None
 
     def _lockstep(self, config: Any) -> Any:
         """

@@ -402,11 +402,11 @@ def _closed_loop(gn: GraphNode, scenario: Any, problem: Any, engine: InverseSimu
     re-plan of that step came on ``guidance/profile`` (sim time waits for it), then flies it
     from step k on (or keeps the laws when the re-plan failed).
     """
-    guidance_settings = getattr(scenario.config, 'guidance', None)
-    if guidance_settings is None or not guidance_settings.enabled or problem.plan is None:
+    from ...core.mission.optimal import closed_loop_guidance, guidance_of
+    guidance_settings = guidance_of(scenario)
+    if guidance_settings is None or problem.plan is None:
         return None, None
     from ...core.mission.closed_loop import exit_time_of, pass_samples, ReplanRecord
-    from ...core.mission.optimal import closed_loop_guidance
     start = problem.time_offset_s
     guidance = closed_loop_guidance(guidance_settings, problem.plan, problem.profiles, start,
                                     problem.config)

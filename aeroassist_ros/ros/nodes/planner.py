@@ -166,8 +166,8 @@ def _run(gn: GraphNode) -> int:
     gn.log.info(message)
     gn.report('OK', message, scenario=scenario.name, kind=scenario.kind,
               outputs=','.join(profile), samples=samples, plan_time_s=plan_time, **values)
-    guidance = getattr(scenario.config, 'guidance', None)
-    if scenario.kind == 'optimal' and guidance is not None and guidance.enabled:
+    from ...core.mission.optimal import guidance_of
+    if scenario.kind == 'optimal' and guidance_of(scenario) is not None:
         message = _closed_loop(gn, scenario, plan)
     while not gn.stop.requested:
         gn.idle(0.1)
@@ -214,9 +214,7 @@ def _closed_loop(gn: GraphNode, scenario: Any, plan: Any) -> str:
                 f'{build:.2f} s)')
 
     def summary_values() -> dict[str, Any]:
-        flown = replanner.plans.get(guidance.plan_id)
-        out = replan_summary_of(guidance, flown.impulse_up_east_north_m_s if flown is not None
-                                else impulse, build)
+        out = replan_summary_of(guidance, replanner.flown_impulse(guidance, impulse), build)
         return {'replan_summary': json.dumps(out, allow_nan=False, default=_finite),
                 'replans': out['attempts'], 'replans_failed': out['failed'],
                 'flown_plan_id': guidance.plan_id}

@@ -380,7 +380,7 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
     def deorbit_mass(p: Any) -> Any:
         return m_i * ca.exp(-ca.sqrt(ca.sumsqr(p[0:3]) + _IMPULSE_EPS_M_S ** 2) / exhaust)
 
-    final_mass, exit_boundary = exit_conditions(lambda p: p[3], r_target, earth, exhaust, m_dry)
+    final_mass, exit_boundary = exit_conditions(3, r_target, earth, exhaust, m_dry)
 
     entry_scales = (('speed', 0, 1.0, 'm/s'), ('flight_path_angle', 1, 1e-4, 'rad'),
                     ('heading', 2, 1e-4, 'rad'), ('latitude', 3, 1e-4, 'rad'))
@@ -439,21 +439,21 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
         interface_radius_m=r_ei, diagnostics=diagnostics)
 
 
-def exit_conditions(heading_of: Callable[[Any], Any], target_radius_m: float, earth: Earth,
+def exit_conditions(heading_index: int, target_radius_m: float, earth: Earth,
                     exhaust_velocity_m_s: float, dry_mass_kg: float
                     ) -> tuple[Callable[[Any, Any], Any], list[BoundaryConstraint]]:
     """
     Return the final mass ``m(x_f, p)`` and the exit boundary constraints of a pass.
 
     The exit state ``x_f`` (V, gamma, psi_v, N, E, R, m) coasts to its apoapsis, where the
-    impulse into the circular target orbit (heading ``heading_of(p)`` of the static
+    impulse into the circular target orbit (heading ``p[heading_index]`` of the static
     parameters ``p``) costs ``m = m_f exp(-|Delta v| / c)``. The constraints: that apoapsis
     on the target radius (plus the coast correction, constant 8), the final mass above
     ``dry_mass_kg``, the target inclination (cos Delta i_f, constant 0). Shared by the plan
     (heading ``p[3]``) and the re-plan (``p[0]``), numeric or symbolic.
     """
     def circularization(xf: Any, p: Any) -> dict[str, Any]:
-        return _circularization(xf, heading_of(p), target_radius_m, earth)
+        return _circularization(xf, p[heading_index], target_radius_m, earth)
 
     def final_mass(xf: Any, p: Any) -> Any:
         return xf[6] * ca.exp(-circularization(xf, p)['impulse_magnitude_m_s']

@@ -43,14 +43,20 @@ from ...solution import OcpSolution
 from ...solve import OcpSolver
 from ....config.params import Config, param
 
-__all__ = ['GuidanceSettings', 'HEATING_LIMITS', 'RELAXATION_HEADROOM', 'Replanner',
-           'ReplanSolution', 'replan_problem']
+__all__ = ['DENSE_SPAN_S', 'DENSE_STEP_S', 'GuidanceSettings', 'HEATING_LIMITS',
+           'RELAXATION_HEADROOM', 'Replanner', 'ReplanSolution', 'replan_problem']
 
 #: The heating path constraints of the plane-change problem, in its order, and their limits.
 HEATING_LIMITS = (('heat_rate', 'heat_rate_limit_W_m2'),
                   ('wall_temperature', 'wall_temperature_limit_K'))
 #: Relative room above the initial value left to a relaxed heating limit [1].
 RELAXATION_HEADROOM = 2e-3
+#: Samples of the law before a switch are replaced by the law's values every
+#: ``DENSE_STEP_S`` over the last ``DENSE_SPAN_S`` before it, and a re-plan is sampled as
+#: densely over its first ``DENSE_SPAN_S``, so the spline through both sides has the law's
+#: slope at the switch (:func:`~aeroassist_ros.core.mission.closed_loop.switched_laws`) [s].
+DENSE_SPAN_S = 20.0
+DENSE_STEP_S = 0.5
 
 
 @dataclasses.dataclass(frozen=True)
@@ -123,7 +129,7 @@ def replan_problem(problem: PlaneChangeProblem) -> OptimalControlProblem:
     def full(p: Any) -> Any:  # the base program's parameters: no deorbit impulse
         return ca.vertcat(zeros, p[0])
 
-    final_mass, boundary = exit_conditions(lambda p: p[0], problem.target_radius_m,
+    final_mass, boundary = exit_conditions(0, problem.target_radius_m,
                                            problem.earth, problem.exhaust_velocity_m_s,
                                            problem.vehicle.mass.dry_mass_kg)
     return OptimalControlProblem(
@@ -166,11 +172,6 @@ class ReplanSolution:
     profiles: dict[str, np.ndarray]
     impulse_up_east_north_m_s: tuple[float, float, float]
     propellant_fraction: float
-
-    @property
-    def exit_time_s(self) -> float:
-        """Time of the planned interface exit on the plan's axis [s]."""
-        return self.start_s + self.solution.final_time_s
 
     @property
     def heading_rad(self) -> float:
@@ -340,9 +341,9 @@ class Replanner:
         """
         problem = self.problem
         tf = solution.final_time_s
-        # Dense after the switch (every 0.5 s over 20 s): the law flown joins the law before
-        # it with its slope (aeroassist_ros.core.mission.closed_loop).
-        dense = np.arange(0.0, min(20.0, tf), 0.5)
+        # Dense after the switch: the law flown joins the law before it with its slope
+        # (aeroassist_ros.core.mission.closed_loop).
+        dense = np.arange(0.0, min(DENSE_SPAN_S, tf), DENSE_STEP_S)
         tau = merge_times(merge_times(np.linspace(0.0, tf, self.settings.replan_samples),
                                       solution.control_time_s), dense)
         samples = solution.states_at(tau)
