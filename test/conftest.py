@@ -141,6 +141,39 @@ def wait_until(condition: Callable[[], Any], timeout: float, message: str = '',
         time.sleep(period)
 
 
+def aeroassist_cli(*args: str, env: dict[str, str] | None = None, timeout: float = 240.0
+                   ) -> subprocess.CompletedProcess[str]:
+    """Run ``python -m aeroassist_ros.cli ARGS`` in this environment plus ``env``; captured."""
+    return subprocess.run([sys.executable, '-m', 'aeroassist_ros.cli', *args],
+                          capture_output=True, text=True, timeout=timeout,
+                          env=dict(os.environ, **(env or {})))
+
+
+def assert_histories_equal(graph: dict[str, np.ndarray], core: dict[str, np.ndarray],
+                           unsent: str | None = None) -> None:
+    """
+    Assert that a graph run's histories are its core-only run's, key by key.
+
+    The same operations in the same order give the same bits, except: stamps are whole
+    nanoseconds on the wire (``t``, ``final_time`` to 1e-9 s); the dynamics node evaluates the
+    heating model compiled (the same formulas, to 1e-10); a plan's heat rate crosses the wire
+    in W/m^2 (1e-15). Keys of the core's that start with ``unsent`` may be missing from the
+    graph's (the plan profiles that are NaN somewhere are not sent).
+    """
+    for key in core:
+        if unsent is not None and key.startswith(unsent) and key not in graph:
+            continue
+        assert key in graph, key
+        if key in ('t', 'final_time'):
+            np.testing.assert_allclose(graph[key], core[key], rtol=0, atol=1e-9)
+        elif key.startswith('derived/') and key.endswith(('heat_rate', 'wall_temperature')):
+            np.testing.assert_allclose(graph[key], core[key], rtol=1e-10)
+        elif key == 'plan/heat_rate_W_cm2':
+            np.testing.assert_allclose(graph[key], core[key], rtol=1e-15)
+        else:
+            np.testing.assert_array_equal(graph[key], core[key], err_msg=key)
+
+
 @pytest.fixture
 def rng(request: pytest.FixtureRequest) -> np.random.Generator:
     """Return a generator seeded from the test's node id (same samples in any order or subset)."""

@@ -51,11 +51,17 @@ def _json(value):
         return json.loads((Path(folder) / 'summary.json').read_text())
 
 
-def _cli_error(capsys, *argv):
-    code = cli.main(list(argv))
+def _cli_error(capsys, *argv, code=2):
+    """Run the command ``argv``: it must exit with ``code`` and one line on stderr (returned)."""
+    exit_code = cli.main(list(argv))
     err = capsys.readouterr().err.strip().splitlines()
-    assert code == 2 and len(err) == 1, (code, err)
+    assert exit_code == code and len(err) == 1, (exit_code, err)
     return err[0]
+
+
+#: Planner settings under which IPOPT stops after two iterations: no feasible plan.
+STOPPED = {'ipopt': {'max_iterations': 2}, 'mesh_refinements': 0}
+STOPPED_SET = ['ipopt.max_iterations=2', 'mesh_refinements=0']
 
 
 # -- without ROS, and light ---------------------------------------------------------------------
@@ -155,16 +161,14 @@ def test_a_bad_planner_setting_or_vehicle_raises_the_commands_error(capsys, tmp_
 
 def test_no_feasible_plan_raises_the_commands_error(capsys, tmp_path):
     """IPOPT stopped after two iterations: PlaneChangeUnreachable, the command's exit 3."""
-    stopped = {**COARSE_PLAN, 'ipopt': {'max_iterations': 2}, 'mesh_refinements': 0}
     with pytest.raises(api.PlaneChangeUnreachable) as info:
-        api.plan(5.0, **stopped)
+        api.plan(5.0, **{**COARSE_PLAN, **STOPPED})
     assert isinstance(info.value, api.PlannerError)
-    code = cli.main(['plan', '--delta-i-deg', '5', '--quiet', '--out', str(tmp_path / 'plan'),
-                     *COARSE_SET, '--set', 'ipopt.max_iterations=2',
-                     '--set', 'mesh_refinements=0'])
-    err = capsys.readouterr().err.strip().splitlines()
-    assert code == 3 and err == [f'aeroassist plan: {info.value}']
-    assert 'Maximum_Iterations_Exceeded' in err[0]
+    line = _cli_error(capsys, 'plan', '--delta-i-deg', '5', '--quiet', '--out',
+                      str(tmp_path / 'plan'), *COARSE_SET,
+                      *[arg for item in STOPPED_SET for arg in ('--set', item)], code=3)
+    assert line == f'aeroassist plan: {info.value}'
+    assert 'Maximum_Iterations_Exceeded' in line
 
 
 def test_a_failed_step_or_plan_of_a_run_raises_the_commands_error(capsys, tmp_path):
@@ -175,26 +179,24 @@ def test_a_failed_step_or_plan_of_a_run_raises_the_commands_error(capsys, tmp_pa
         api.run('case1', stalled)
     assert 'step 0 (t = 0.000 s): c.g. level did not converge' in str(info.value)
     assert 'np.float64' not in str(info.value)
-    code = cli.main(['run', 'case1', '--core-only', '--quiet', '--out', str(tmp_path / 'a'),
-                     '--set', 'inverse.duration_s=1', '--set', 'inverse.newton_max_iterations=1',
-                     '--set', 'inverse.newton_tolerance=1e-15'])
-    assert (code, capsys.readouterr().err.strip().splitlines()) == \
-        (1, [f'aeroassist run: {info.value}'])
-    planner = {**COARSE_PLAN, 'ipopt': {'max_iterations': 2}, 'mesh_refinements': 0}
+    line = _cli_error(capsys, 'run', 'case1', '--core-only', '--quiet', '--out',
+                      str(tmp_path / 'a'), '--set', 'inverse.duration_s=1',
+                      '--set', 'inverse.newton_max_iterations=1',
+                      '--set', 'inverse.newton_tolerance=1e-15', code=1)
+    assert line == f'aeroassist run: {info.value}'
     with pytest.raises(api.PlaneChangeUnreachable) as info:
-        api.run('optimal_5deg', planner=planner)
-    sets = [arg for item in COARSE_SET[1::2] + ['ipopt.max_iterations=2', 'mesh_refinements=0']
-            for arg in ('--set', f'planner.{item}')]
-    code = cli.main(['run', 'optimal_5deg', '--core-only', '--quiet', '--out',
-                     str(tmp_path / 'b'), *sets])
-    assert (code, capsys.readouterr().err.strip().splitlines()) == \
-        (3, [f'aeroassist run: {info.value}'])
+        api.run('optimal_5deg', planner={**COARSE_PLAN, **STOPPED})
+    sets = [arg for item in COARSE_SET[1::2] + STOPPED_SET for arg in ('--set', f'planner.{item}')]
+    line = _cli_error(capsys, 'run', 'optimal_5deg', '--core-only', '--quiet', '--out',
+                      str(tmp_path / 'b'), *sets, code=3)
+    assert line == f'aeroassist run: {info.value}'
 
 
 def test_a_run_that_cannot_be_read_raises_the_analyze_commands_error(capsys, tmp_path):
     empty = tmp_path / 'empty'
     empty.mkdir()
-    for path, reason in ((tmp_path / 'nowhere', 'no such file or directory'), (empty, '')):
+    for path, reason in ((tmp_path / 'nowhere', 'no such file or directory'),
+                         (empty, 'is empty: expected a run directory')):
         with pytest.raises(api.AnalysisError) as info:
             api.load_run(path)
         line = _cli_error(capsys, 'analyze', str(path), '--out', str(tmp_path / 'report'))
@@ -291,9 +293,8 @@ def test_the_api_sweep_equals_the_commands_and_bad_angles_raise_its_error(capsys
     with pytest.raises(api.ConfigError) as info:
         api.sweep([3.0, 2.0])
     assert 'two increasing angles' in str(info.value)
-    code = cli.main(['plan', '--sweep', '3,2', '--out', str(tmp_path / 'bad')])
-    err = capsys.readouterr().err.strip().splitlines()
-    assert code == 2 and err == [f'aeroassist plan: --sweep: {info.value}']
+    assert _cli_error(capsys, 'plan', '--sweep', '3,2', '--out', str(tmp_path / 'bad')) == \
+        f'aeroassist plan: --sweep: {info.value}'
 
 
 def test_the_plan_result_object(coarse_plans):

@@ -73,24 +73,36 @@ class _Tables(HTMLParser):
             self._cell.append(data)
 
 
-def tables_in(page_html: str, section: str) -> list[list[list[str]]]:
-    """Return the body rows of the tables inside the section of id ``section`` of a page."""
+def page_tables(page_html: str) -> list[tuple[tuple[str, ...], list[list[str]]]]:
+    """Return every table of a page: (the ids of the sections holding it, its body rows)."""
     parser = _Tables()
     parser.feed(page_html)
-    return [rows for sections, rows in parser.tables if section in sections]
+    return parser.tables
 
 
-def first_column(page_html: str, section: str) -> list[str]:
+def tables_in(tables: list, section: str) -> list[list[list[str]]]:
+    """Return the body rows of the tables (:func:`page_tables`) inside section ``section``."""
+    return [rows for sections, rows in tables if section in sections]
+
+
+def first_column(tables: list, section: str) -> list[str]:
     """Return the first cells of the rows of the tables of a section, in order."""
-    return [row[0] for rows in tables_in(page_html, section) for row in rows if row]
+    return [row[0] for rows in tables_in(tables, section) for row in rows if row]
+
+
+def reference_extension():
+    """Return the manual's reference extension (``docs/manual/_ext/aeroassist_reference.py``)."""
+    folder = str(ROOT / 'docs' / 'manual' / '_ext')
+    if folder not in sys.path:
+        sys.path.insert(0, folder)
+    import aeroassist_reference
+    return aeroassist_reference
 
 
 def node_sections() -> list[tuple[str, object]]:
     """(node name, configuration class) of every node module, as the reference builds them."""
-    sys.path.insert(0, str(ROOT / 'docs' / 'manual' / '_ext'))
-    import aeroassist_reference
     return [(name, config_class) for name, _, config_class, _ in
-            aeroassist_reference.node_configs()]
+            reference_extension().node_configs()]
 
 
 def missing_from_nodes_page(page_html: str) -> list[str]:
@@ -98,20 +110,19 @@ def missing_from_nodes_page(page_html: str) -> list[str]:
     from aeroassist_ros.ros import contract
     from aeroassist_ros.ros.graph.run import GraphConfig
     missing = []
-    rows = [row for rows in tables_in(page_html, 'topics') for row in rows]
+    tables = page_tables(page_html)
+    rows = [row for rows in tables_in(tables, 'topics') for row in rows]
     listed = {row[0]: row[1] for row in rows if len(row) > 1}
     for topic in [*contract.TOPICS.values(), contract.DIAGNOSTICS]:
         if listed.get(topic.name) != topic.type_name:
             missing.append(f'topic {topic.name} ({topic.type_name})')
-    actions = first_column(page_html, 'actions')
+    actions = first_column(tables, 'actions')
     missing += [f'action {name}' for name in contract.ACTIONS if name not in actions]
     for name, config_class in node_sections():
-        listed_names = first_column(page_html, make_id(f'node-{name}'))
+        listed_names = first_column(tables, make_id(f'node-{name}'))
         missing += [f'{name} parameter {d.name}' for d in config_class.declarations()
                     if d.name not in listed_names]
-    parser = _Tables()
-    parser.feed(page_html)
-    everywhere = {row[0] for _, rows in parser.tables for row in rows if row}
+    everywhere = {row[0] for _, rows in tables for row in rows if row}
     missing += [f'graph key {d.name}' for d in GraphConfig.declarations('graph.')
                 if d.name not in everywhere]
     return missing
@@ -121,12 +132,10 @@ def test_the_reference_holds_every_topic_and_every_node_parameter(built):
     page = (built / 'reference' / 'nodes.html').read_text(encoding='utf-8')
     assert missing_from_nodes_page(page) == []
     # Every executable node of the package has its section (setup.py's console scripts).
-    sys.path.insert(0, str(ROOT / 'docs' / 'manual' / '_ext'))
-    import aeroassist_reference
     from aeroassist_ros.ros import contract
     scripts = re.findall(r"'\w+ = (aeroassist_ros\.ros\.nodes\.\w+):main'",
                          (ROOT / 'setup.py').read_text(encoding='utf-8'))
-    configs = aeroassist_reference.node_configs()
+    configs = reference_extension().node_configs()
     assert len(scripts) >= 5 and set(scripts) <= {module for _, module, _, _ in configs}
     assert set(contract.NODES) <= {name for name, _, _, _ in configs}
 
@@ -147,7 +156,8 @@ def test_the_check_fails_when_a_row_is_missing_from_the_built_reference(built):
     assert missing_from_nodes_page(without_row(page, dynamics, 'lockstep.reply_timeout_s')) == \
         ['dynamics parameter lockstep.reply_timeout_s']
     # The same name in the inverse node's section does not stand in for the dynamics node's.
-    assert 'lockstep.reply_timeout_s' in first_column(page, make_id('node-inverse-simulation'))
+    assert 'lockstep.reply_timeout_s' in first_column(page_tables(page),
+                                                      make_id('node-inverse-simulation'))
     assert missing_from_nodes_page(without_row(page, 'topics', 'state/flight')) == \
         ['topic state/flight (aeroassist_msgs/msg/FlightOutputs)']
     assert missing_from_nodes_page(without_row(page, 'actions', 'plan_plane_change')) == \
@@ -161,12 +171,12 @@ def test_the_reference_holds_every_configuration_key_and_command(built):
     from aeroassist_ros.core.mission.scenarios import InverseScenario
     from aeroassist_ros.core.models.vehicle_config import VehicleConfig
     from aeroassist_ros.core.planner.problems.plane_change import PlaneChangeConfig
-    page = (built / 'reference' / 'configuration.html').read_text(encoding='utf-8')
+    tables = page_tables((built / 'reference' / 'configuration.html').read_text(encoding='utf-8'))
     for section, config_class in (('vehicle-files', VehicleConfig),
                                   ('inverse-scenarios', InverseScenario),
                                   ('optimal-scenarios', OptimalScenario),
                                   ('planner-settings', PlaneChangeConfig)):
-        assert first_column(page, section) == [d.name for d in config_class.declarations()], \
+        assert first_column(tables, section) == [d.name for d in config_class.declarations()], \
             config_class.__name__
 
     def text(name: str) -> str:
@@ -193,10 +203,8 @@ def test_the_reference_holds_every_configuration_key_and_command(built):
 
 def test_the_reference_generation_fails_when_a_declaration_is_dropped():
     """The table rows are the declarations, one each, in order."""
-    sys.path.insert(0, str(ROOT / 'docs' / 'manual' / '_ext'))
-    import aeroassist_reference
     from aeroassist_ros.ros.nodes.dynamics import DynamicsNodeConfig
-    rows = aeroassist_reference.declaration_rows(DynamicsNodeConfig, settable=('x',))
+    rows = reference_extension().declaration_rows(DynamicsNodeConfig, settable=('x',))
     names = [row[0] for row in rows]
     assert names == [d.name for d in DynamicsNodeConfig.declarations()]
     assert 'lockstep.reply_timeout_s' in names and all(len(r) == 7 for r in rows)

@@ -14,6 +14,7 @@ import shutil
 import subprocess
 import sys
 
+from conftest import aeroassist_cli
 import pytest
 
 _PROBE = """
@@ -34,11 +35,8 @@ def _probe(cache, **env):
 
 
 def _aeroassist(*args, cache=None):
-    env = dict(os.environ)
-    if cache is not None:
-        env['AEROASSIST_CACHE_DIR'] = str(cache)
-    return subprocess.run([sys.executable, '-m', 'aeroassist_ros.cli', *args],
-                          capture_output=True, text=True, timeout=600, env=env)
+    return aeroassist_cli(*args, timeout=600,
+                          env=None if cache is None else {'AEROASSIST_CACHE_DIR': str(cache)})
 
 
 def _damage(cache):

@@ -31,6 +31,7 @@ from aeroassist_ros.core.mission.scenarios import list_scenarios, load_scenario
 from aeroassist_ros.ros import contract
 from aeroassist_ros.ros.convert import VEHICLE_CONTROLS_FIELDS, VEHICLE_STATE_FIELDS
 from aeroassist_ros.ros.graph.run import NODE_CONFIGS, split_overrides
+from conftest import aeroassist_cli, assert_histories_equal
 import numpy as np
 import pytest
 
@@ -51,10 +52,7 @@ PER_STEP = {'/state/vector': STEPS + 1, '/clock': STEPS + 1, '/state/flight': ST
             '/guidance/commands': STEPS, '/tf': STEPS + 1}
 
 
-def _aeroassist(*args, env=None, timeout=240):
-    return subprocess.run([sys.executable, '-m', 'aeroassist_ros.cli', *args],
-                          capture_output=True, text=True, timeout=timeout,
-                          env=dict(os.environ, **(env or {})))
+_aeroassist = aeroassist_cli
 
 
 @pytest.fixture(scope='module')
@@ -85,15 +83,7 @@ def test_graph_histories_equal_the_core_only_run(runs, name):
     graph = read_histories(runs[name] / 'graph' / 'histories.npz')
     core = read_histories(runs[name] / 'core' / 'histories.npz')
     assert graph['t'].size == core['t'].size == STEPS
-    for key in core:
-        assert key in graph, key
-        if key in ('t', 'final_time'):  # stamps are whole nanoseconds on the wire
-            np.testing.assert_allclose(graph[key], core[key], rtol=0, atol=1e-9)
-        elif key.startswith('derived/') and key.endswith(('heat_rate', 'wall_temperature')):
-            # the dynamics node evaluates the heating model compiled (same formulas)
-            np.testing.assert_allclose(graph[key], core[key], rtol=1e-10)
-        else:  # the same operations in the same order: the same bits
-            np.testing.assert_array_equal(graph[key], core[key], err_msg=key)
+    assert_histories_equal(graph, core)
     if name == 'case1_onoff':
         assert np.max(core['control/pulse_frequency']) > 0.0  # pulses were integrated
     summary = json.loads((runs[name] / 'graph' / 'summary.json').read_text())

@@ -12,7 +12,6 @@ import json
 import signal
 import sys
 import threading
-import time
 
 from aeroassist_ros.bags.reader import BagReader
 from aeroassist_ros.ros.convert import nanoseconds_from_time
@@ -168,7 +167,7 @@ def test_run_files_and_specs_are_validated(tmp_path):
     assert sup.ChildResult('a', -signal.SIGKILL, 'exited').describe() == 'killed by SIGKILL'
 
 
-def test_terminate_sends_sigterm_to_every_running_child():
+def test_terminate_sends_sigterm_to_every_running_child(wait_for):
     """What a second SIGINT to ``aeroassist run`` does: SIGTERM to every child, then a wait."""
     class NoStop:
         requested = False
@@ -181,9 +180,7 @@ def test_terminate_sends_sigterm_to_every_running_child():
     outcome = []
     thread = threading.Thread(target=lambda: outcome.append(supervisor.run(NoStop())))
     thread.start()
-    deadline = time.monotonic() + 30.0
-    while '[supervisor] starting b' not in err.getvalue() and time.monotonic() < deadline:
-        time.sleep(0.05)
+    wait_for(lambda: '[supervisor] starting b' in err.getvalue(), 30.0, err.getvalue)
     supervisor.terminate(10.0)
     thread.join(30.0)
     assert not thread.is_alive() and len(outcome) == 1, err.getvalue()

@@ -3,10 +3,9 @@
 """Console progress: a bar on a terminal, a line now and then elsewhere, nothing when quiet."""
 
 import io
-import subprocess
-import sys
 
 from aeroassist_ros.progress import Progress
+from conftest import aeroassist_cli
 
 
 def test_quiet_prints_nothing():
@@ -70,8 +69,7 @@ def test_a_terminal_draws_a_bar_with_sim_time_rate_and_eta():
 
 def test_the_commands_have_quiet():
     for command in (['run', '--help'], ['plan', '--help']):
-        result = subprocess.run([sys.executable, '-m', 'aeroassist_ros.cli', *command],
-                                capture_output=True, text=True, timeout=60)
+        result = aeroassist_cli(*command, timeout=60)
         assert result.returncode == 0 and '--quiet' in result.stdout, result.stderr
 
 

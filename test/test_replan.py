@@ -253,39 +253,25 @@ def test_the_graph_replans_as_the_core_does_bit_for_bit(tmp_path):
     re-plan's record and profiles (its solve time aside).
     """
     import json
-    import os
-    import subprocess
-    import sys
 
     from aeroassist_ros.core.mission.histories import read_histories
     from aeroassist_ros.core.mission.runner import run_scenario
+    from conftest import aeroassist_cli, assert_histories_equal
 
     overrides = SHORT + REPLAN
     sets = [arg for item in overrides for arg in ('--set', item)]
-    graph = subprocess.run([sys.executable, '-m', 'aeroassist_ros.cli', 'run', 'optimal_10deg',
-                            *sets, '--out', str(tmp_path / 'graph'), '--quiet'],
-                           capture_output=True, text=True, timeout=1200,
+    graph = aeroassist_cli('run', 'optimal_10deg', *sets, '--out', str(tmp_path / 'graph'),
+                           '--quiet', timeout=1200,
                            # Its BLAS starts with 2 threads: the same plan only because the
                            # solvers pin one (core.numerics.blas).
-                           env=dict(os.environ, OPENBLAS_NUM_THREADS='2'))
+                           env={'OPENBLAS_NUM_THREADS': '2'})
     assert graph.returncode == 0, graph.stdout + graph.stderr
     run_scenario('optimal_10deg', tmp_path / 'core', overrides)
     mine = read_histories(tmp_path / 'graph' / 'histories.npz')
     core = read_histories(tmp_path / 'core' / 'histories.npz')
     assert mine['t'].size == core['t'].size == 600
     assert core['replan/record/accepted'].tolist() == [1.0]
-    for key in core:
-        if key.startswith('plan/') and key not in mine:
-            continue  # the plan profiles that are NaN somewhere are not sent
-        assert key in mine, key
-        if key in ('t', 'final_time'):  # stamps are whole nanoseconds on the wire
-            np.testing.assert_allclose(mine[key], core[key], rtol=0, atol=1e-9)
-        elif key.startswith('derived/') and key.endswith(('heat_rate', 'wall_temperature')):
-            np.testing.assert_allclose(mine[key], core[key], rtol=1e-10)
-        elif key == 'plan/heat_rate_W_cm2':  # W/cm^2 -> W/m^2 on the wire and back
-            np.testing.assert_allclose(mine[key], core[key], rtol=1e-15)
-        else:
-            np.testing.assert_array_equal(mine[key], core[key], err_msg=key)
+    assert_histories_equal(mine, core, unsent='plan/')
     summary = json.loads((tmp_path / 'graph' / 'summary.json').read_text())
     reference = json.loads((tmp_path / 'core' / 'summary.json').read_text())
     assert summary['mode'] == 'graph' and summary['completed'] is True

@@ -19,7 +19,6 @@ Directives: ``aeroassist-topics``, ``aeroassist-actions``, ``aeroassist-node-par
 
 from __future__ import annotations
 
-import dataclasses
 import importlib
 import inspect
 import pkgutil
@@ -68,8 +67,7 @@ def table(headers: list[str], rows: list[list[Any]], literal_columns: tuple[int,
     return out
 
 
-def _default_text(declared: Any) -> str:
-    value = declared.default
+def _value_text(value: Any) -> str:
     if isinstance(value, bool):
         return 'true' if value else 'false'
     if isinstance(value, tuple):
@@ -110,10 +108,9 @@ def declaration_rows(config_class: Any, prefix: str = '', settable: tuple[str, .
     rows = []
     for declared in config_class.declarations(prefix):
         kind = 'list' if declared.kind is tuple else declared.kind.__name__
-        default = _default_text(declared)
+        default = _value_text(declared.default)
         if file_values and declared.name in file_values:
-            given = _default_text(dataclasses.replace(declared,
-                                                      default=file_values[declared.name]))
+            given = _value_text(file_values[declared.name])
             if given != default:
                 default = f'{default} (node file: {given})'
         row = [declared.name, kind, default, declared.unit or '-', declared.range_text()]
