@@ -54,9 +54,15 @@ def _finish(proc: subprocess.Popen[str], timeout: float = 300) -> str:
     except subprocess.TimeoutExpired:
         proc.kill()
         output, _ = proc.communicate()
-        pytest.fail(f'run did not finish in {timeout} s: {output}')
-    assert proc.returncode == 0, output
+        pytest.fail(f'run did not finish in {timeout} s: {output}{_log_of(proc)}')
+    assert proc.returncode == 0, output + _log_of(proc)
     return output
+
+
+def _log_of(proc: subprocess.Popen[str]) -> str:
+    """Return the run's graph.log (what each node said, how it ended) for a failure's message."""
+    log = Path(proc.args[proc.args.index('--out') + 1]) / 'graph.log'
+    return f'\n{log}:\n{log.read_text()[-6000:]}' if log.is_file() else f'\n(no {log})'
 
 
 def _assert_same_histories(a: Path, b: Path) -> None:

@@ -334,6 +334,8 @@ def main(name: str, body: Callable[[GraphNode], int], config_type: type[Config],
         code, text = EXIT_TIMEOUT, str(error)
     except (KeyboardInterrupt, ExternalShutdownException):
         code, text = EXIT_OK, f'stopped by {stop.signal_name or "SIGINT"}'
+    except runtime.Stopped as error:
+        code, text = EXIT_OK, str(error)
     except (LockstepError, ValueError, ArithmeticError, RuntimeError) as error:
         code, text = EXIT_FAILED, f'{type(error).__name__}: {error}'
     except Exception as error:  # noqa: BLE001 - unexpected: reported with its traceback

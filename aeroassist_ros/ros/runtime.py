@@ -45,9 +45,9 @@ from rclpy.subscription import Subscription
 from . import ros_environment
 from ..core.config.params import Config, ConfigError
 
-__all__ = ['StopRequest', 'MatchTimeout', 'PublishTimeout', 'init', 'shutdown', 'wait_until',
-           'wait_for_matched', 'publish_reliably', 'Inbox', 'declare_config', 'ConfigParameters',
-           'declare_scenario', 'ros_argv']
+__all__ = ['StopRequest', 'Stopped', 'MatchTimeout', 'PublishTimeout', 'init', 'shutdown',
+           'wait_until', 'wait_for_matched', 'publish_reliably', 'Inbox', 'declare_config',
+           'ConfigParameters', 'declare_scenario', 'ros_argv']
 
 C = TypeVar('C', bound=Config)
 _NS_PER_S = 1_000_000_000
@@ -59,6 +59,10 @@ class MatchTimeout(TimeoutError):
 
 class PublishTimeout(TimeoutError):
     """A reliable reader did not accept a message in time (names the topic)."""
+
+
+class Stopped(Exception):
+    """A stop signal ended a wait deep in a node's work; the message says what it stopped."""
 
 
 class StopRequest:

@@ -17,7 +17,9 @@ otherwise (a failure; the message names the child and its exit code or signal), 
 not ready within ``startup_timeout_s``, or on SIGINT/SIGTERM to the supervisor. Then the
 nodes are stopped together, then the recorder(s), so that everything the others published is
 recorded: SIGINT, then SIGTERM, then SIGKILL to those still running, each after
-``stop_timeout_s``. The exit status of every child is reported.
+``stop_timeout_s``. The exit status of every child is reported; a run whose main child
+finished still fails when another child then ends with a non-zero status (its reason names
+that child and how it ended).
 
 Children run in their own session (a Ctrl-C in the terminal reaches only the supervisor, which
 stops them in order) and, on Linux, receive SIGTERM if the supervisor itself dies.
@@ -290,8 +292,10 @@ class Supervisor:
         results = [c.result() for c in self._children]
         for result in results:
             self.say(f'{result.name}: {result.describe()}')
-        clean = all(r.returncode == 0 for r in results)
-        return RunResult(ok and clean, reason, results)
+        unclean = [f'{r.name} {r.describe()}' for r in results if r.returncode != 0]
+        if ok and unclean and not stop.requested:  # ended as it should, a child did not
+            reason = f'{reason}, but {"; ".join(unclean)}'
+        return RunResult(ok and not unclean, reason, results)
 
     def _died(self) -> tuple[str, bool] | None:
         for child in self._children:

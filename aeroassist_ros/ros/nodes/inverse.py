@@ -418,8 +418,8 @@ def _closed_loop(gn: GraphNode, scenario: Any, problem: Any, engine: InverseSimu
         plan_id = guidance.next_id
         received = replans.wait(plan_id, k)
         if received is None:
-            raise LockstepError(f'stopped by {gn.stop.signal_name} while waiting for re-plan '
-                                f'{plan_id}')
+            raise runtime.Stopped(f'stopped by {gn.stop.signal_name} while waiting for re-plan '
+                                  f'{plan_id} (step {k})')
         profiles = received[2]
         accepted = profiles is not None
         record = ReplanRecord(plan_id, k, k * guidance.step_s, 'received' if accepted
