@@ -26,7 +26,8 @@ import numpy as np
 import pytest
 
 SHORT = ['inverse.max_duration_s=60', 'truth.density_scale=1.1', 'truth.lift_scale=0.97']
-REPLAN = ['guidance.replan_period_s=30', 'guidance.density_estimate=true']
+REPLAN = ['guidance.replan_period_s=30', 'guidance.density_estimate=true',
+          'guidance.lift_estimate=true']
 
 
 @pytest.fixture(scope='module')
@@ -131,14 +132,15 @@ def test_a_failed_replan_keeps_the_plan_and_the_run_goes_on(plan, open_loop, mon
     assert summary['exit_guidance'] == open_summary['exit_guidance']
 
 
-def test_the_density_estimate_measures_the_worlds_density(plan, closed, open_loop):
+def test_the_estimates_measure_the_worlds_density_and_lift(plan, closed, open_loop):
     """
     The drag measured over each step against the planned drag: the world's density scale.
 
     SHORT's world has 1.1 times the planning density and 0.97 times its lift (which leaves the
-    drag alone): every step's ratio is 1.1 to 0.5 % (the 6-DOF's deflections and sideslip
-    differ from the trimmed plan's), the estimator's filter gives the same, and the re-plan is
-    solved with it. The nominal world's steps give 1 to 1e-4.
+    drag alone): every step's drag ratio is 1.1 to 0.5 % (the 6-DOF's deflections and sideslip
+    differ from the trimmed plan's) and its lift-to-drag ratio over the planned one 0.97 to
+    0.5 % (the density cancels), the estimator's filters give the same, and the re-plan is
+    solved with them. The nominal world's steps give 1 to 1e-4.
     """
     scenario, histories, summary = closed
     function = drag_ratio_function(plan.problem)
@@ -146,30 +148,37 @@ def test_the_density_estimate_measures_the_worlds_density(plan, closed, open_loo
     x = open_loop[1]['state/x']
     ratios = np.array([float(function(x[k - 1], x[k], dt)[0]) for k in range(1, x.shape[0])])
     np.testing.assert_allclose(ratios, 1.1, rtol=5e-3)
+    lift = np.array([float(function(x[k - 1], x[k], dt)[2]) for k in range(1, x.shape[0])])
+    np.testing.assert_allclose(lift, 0.97, rtol=5e-3)
     estimator = DensityEstimator(plan.problem, scenario.config.guidance, dt)
     for k in range(x.shape[0]):
         estimator.observe(k, x[k])
     assert estimator.samples == x.shape[0] - 1
     assert estimator.scale == pytest.approx(1.1, rel=5e-3)
+    assert estimator.lift_scale == pytest.approx(0.97, rel=5e-3)
     held = estimator.scale
     estimator.observe(x.shape[0] + 5, x[0])  # not the next step: no difference taken
     assert estimator.scale == held and estimator.samples == x.shape[0] - 1
     record = summary['replan']['records'][0]
     assert record['density_scale'] == pytest.approx(1.1, rel=5e-3)
     assert histories['replan/record/density_scale'].tolist() == [record['density_scale']]
+    assert record['lift_scale'] == pytest.approx(0.97, rel=5e-3)
+    assert histories['replan/record/lift_scale'].tolist() == [record['lift_scale']]
     nominal, _ = run_optimal_scenario(load_scenario('optimal_10deg', ['inverse.max_duration_s=5']),
                                       plan=plan)
     x = nominal['state/x']
-    ratios = np.array([float(function(x[k - 1], x[k], dt)[0]) for k in range(1, x.shape[0])])
-    np.testing.assert_allclose(ratios, 1.0, atol=1e-4)
+    ratios = np.array([[float(v) for v in function(x[k - 1], x[k], dt)]
+                       for k in range(1, x.shape[0])])
+    np.testing.assert_allclose(ratios[:, [0, 2]], 1.0, atol=1e-4)
 
 
-def test_without_the_density_estimate_a_replan_keeps_the_planning_density(plan):
-    scenario = load_scenario('optimal_10deg',
-                             SHORT + REPLAN + ['guidance.density_estimate=false'])
+def test_without_the_estimates_a_replan_keeps_the_planning_model(plan):
+    scenario = load_scenario('optimal_10deg', SHORT + REPLAN + [
+        'guidance.density_estimate=false', 'guidance.lift_estimate=false'])
     _, summary = run_optimal_scenario(scenario, plan=plan)
     record = summary['replan']['records'][0]
     assert record['accepted'] and record['density_scale'] == 1.0
+    assert record['lift_scale'] == 1.0
 
 
 def test_a_replan_that_starts_over_a_heating_limit_raises_it_to_the_start_only(plan):
@@ -290,22 +299,29 @@ def test_the_closed_loop_lands_in_the_nominal_and_the_dispersed_world(plan):
     """
     The whole 10 deg pass re-planned every 100 s, then the circularization from the exit.
 
-    Nominal world: the 6-DOF reaches the target orbit (1 km, e < 1e-3, 0.01 deg) for at most 1 %
-    more propellant than the plan. Dispersed world (density +15 %, lift -5 %, entry -0.05 deg):
-    it reaches it too, for less propellant than the open-loop pass with the same exit guidance
-    (0.2493) and a lower peak wall temperature than it (1731 K; the limit, 1666 K, is still
-    exceeded: the re-plans use the planner's atmosphere).
+    Nominal world: every re-plan converges and the 6-DOF reaches the target orbit (1 km,
+    e < 1e-3, 0.01 deg) for at most 1 % more propellant than the plan. Dispersed world (density
+    +15 %, lift -5 %, entry -0.05 deg): it reaches it too, with both heating limits of the
+    vehicle held by the 6-DOF (the re-plans fly the density and lift estimates); the
+    open-loop pass through that world misses the orbit and exceeds the wall-temperature limit.
     """
+    vehicle = load_scenario('optimal_10deg_dispersed').vehicle.heating
     results = {}
-    for name in ('optimal_10deg_closed_loop', 'optimal_10deg_dispersed_closed_loop'):
+    for name in ('optimal_10deg_closed_loop', 'optimal_10deg_dispersed_closed_loop',
+                 'optimal_10deg_dispersed'):
         _, summary = run_optimal_scenario(load_scenario(name), plan=plan)
-        replan = summary['replan']
-        assert replan['attempts'] == 16 and replan['failed'] == 0, replan
+        results[name] = summary
+    nominal = results['optimal_10deg_closed_loop']
+    assert nominal['replan']['attempts'] == 16 and nominal['replan']['failed'] == 0
+    for name in ('optimal_10deg_closed_loop', 'optimal_10deg_dispersed_closed_loop'):
+        summary = results[name]
         orbit = summary['exit_guidance']['re_planned']
-        assert orbit['lands_in_target'], orbit
-        results[name] = (orbit['propellant_fraction'],
-                         summary['inverse']['max_wall_temperature_K'])
-    nominal, _ = results['optimal_10deg_closed_loop']
-    assert nominal <= 1.01 * plan.propellant_fraction
-    dispersed, wall = results['optimal_10deg_dispersed_closed_loop']
-    assert dispersed < 0.24 and wall < 1731.0
+        assert orbit['lands_in_target'], (name, orbit)
+        assert summary['inverse']['max_wall_temperature_K'] <= vehicle.wall_temperature_limit_K
+        assert summary['inverse']['max_heat_rate_W_cm2'] <= vehicle.heat_rate_limit_W_cm2
+        assert summary['replan']['records'][-1]['accepted']
+    assert (nominal['exit_guidance']['re_planned']['propellant_fraction']
+            <= 1.01 * plan.propellant_fraction)
+    open_loop = results['optimal_10deg_dispersed']
+    assert not open_loop['exit_guidance']['open_loop']['lands_in_target']
+    assert open_loop['inverse']['max_wall_temperature_K'] > vehicle.wall_temperature_limit_K

@@ -85,6 +85,9 @@ class ReplanRecord:
     relaxed
         The heating limits raised to the initial state's values for this re-plan
         (:meth:`~...planner.problems.plane_change.replan.Replanner.constants_for`).
+    lift_scale
+        The factor on the planning vehicle's lift coefficient the re-plan was solved with
+        (the lift estimate at t_k; 1 without it) [1].
 
     """
 
@@ -99,6 +102,7 @@ class ReplanRecord:
     exit_time_s: float = math.nan
     density_scale: float = 1.0
     relaxed: tuple[str, ...] = ()
+    lift_scale: float = 1.0
 
     def as_dict(self) -> dict[str, Any]:
         """Plain-Python form for JSON (None where a value is NaN)."""
@@ -162,17 +166,20 @@ def exit_time_of(profiles: dict[str, np.ndarray], start_s: float) -> float:
 
 def drag_ratio_function(problem: PlaneChangeProblem) -> ca.Function:
     """
-    Return ``(x_0, x_1, dt) -> (D_measured / D_planned, D_planned / m)`` over one step.
+    Return ``(x_0, x_1, dt) -> (D_measured / D_planned, D_planned / m, (L/D)_m / (L/D)_p)``.
 
     ``x_0``, ``x_1``: the 14 rigid-body states at the ends of a step of ``dt`` [s]. The mean
     acceleration (v_1 - v_0) / dt, ECEF, less the vacuum one at the step's midpoint (gravity,
     Coriolis and centrifugal terms, and the thrust along body x that the mass flow gives,
     T = -dm/dt c with the planner's exhaust velocity c) is the aerodynamic acceleration; its
-    component against the Earth-relative velocity times the mass is the measured drag. The
-    planned drag is the planning model's (trimmed vehicle, planning atmosphere) at the
-    midpoint's altitude, speed and angle of attack. Their ratio is the density of the world
-    relative to the planning atmosphere's, times the drag coefficient's (the estimate cannot
-    tell them apart, as no drag-based estimate can). The midpoint rule is second order in
+    component against the Earth-relative velocity times the mass is the measured drag, the
+    magnitude of the rest the measured lift (the side force of a flight at zero sideslip is
+    nil). The planned lift and drag are the planning model's (trimmed vehicle, planning
+    atmosphere) at the midpoint's altitude, speed and angle of attack. The drag ratio is the
+    density of the world relative to the planning atmosphere's, times the drag coefficient's
+    (the estimate cannot tell them apart, as no drag-based estimate can); the ratio of the
+    lift-to-drag ratios is the world's lift coefficient relative to the model's, whatever the
+    density (the lift-to-drag estimate of entry guidance). The midpoint rule is second order in
     dt: at dt = 0.1 s its error is far below the drag of the thinnest air the estimate takes.
     """
     x_0, x_1, dt = ca.SX.sym('x_0', 14), ca.SX.sym('x_1', 14), ca.SX.sym('dt')
@@ -186,29 +193,35 @@ def drag_ratio_function(problem: PlaneChangeProblem) -> ca.Function:
                                  earth=problem.earth)
     aerodynamic = (x_1[3:6] - x_0[3:6]) / dt - vacuum
     speed = ca.norm_2(v)
-    measured = -mass * ca.dot(aerodynamic, v) / speed
+    along = ca.dot(aerodynamic, v) / speed
+    drag = -mass * along
+    lift = mass * ca.norm_2(aerodynamic - along * v / speed)
     _, alpha, _ = aerodynamic_angles(dcm_BE @ v)
     state = ca.vertcat(speed, 0.0, 0.0, 0.0, 0.0, ca.norm_2(r), mass)
-    _, planned = aero_forces(problem, state, alpha)
-    return ca.Function('drag_ratio', [x_0, x_1, dt], [measured / planned, planned / mass],
-                       ['x_0', 'x_1', 'dt'], ['ratio', 'planned_drag_m_s2'])
+    planned_lift, planned_drag = aero_forces(problem, state, alpha)
+    return ca.Function('drag_ratio', [x_0, x_1, dt],
+                       [drag / planned_drag, planned_drag / mass,
+                        (lift / drag) / (ca.fabs(planned_lift) / planned_drag)],
+                       ['x_0', 'x_1', 'dt'], ['ratio', 'planned_drag_m_s2', 'lift_ratio'])
 
 
 class DensityEstimator:
     """
-    The world's density relative to the planning atmosphere, from the measured drag.
+    The world's density and lift relative to the planning model's, from the measured loads.
 
-    Each step the drag ratio of :func:`drag_ratio_function` over the step just flown is
-    filtered (first order, time constant ``density_time_constant_s``; the first step it takes
-    sets the estimate) when the planned drag deceleration is at least ``density_min_drag_m_s2``
-    (thinner air is not measured). The estimate starts at 1, stays within [0.5, 2] and is held
-    when no step is taken. A re-plan scales the planning atmosphere's density by it for the
-    rest of the pass (a density bias, as drag-based entry guidance does), so that its heating
-    constraints hold in the world flown and not only in the model. Fed with the states of the
-    6-DOF, in order; a missing step (not k + 1) restarts the difference.
+    Each step the drag ratio and the lift-to-drag ratio of :func:`drag_ratio_function` over
+    the step just flown are filtered (first order, time constant ``density_time_constant_s``;
+    the first step taken sets the estimates) when the planned drag deceleration is at least
+    ``density_min_drag_m_s2`` (thinner air is not measured). The estimates start at 1, stay
+    within [0.5, 2] and are held when no step is taken. A re-plan scales the planning
+    atmosphere's density by :attr:`scale` (``density_estimate``: a density bias, as drag-based
+    entry guidance does) and the planning vehicle's lift coefficient by :attr:`lift_scale`
+    (``lift_estimate``) for the rest of the pass, so that its heating constraints hold in the
+    world flown and not only in the model. Fed with the states of the 6-DOF, in order; a
+    missing step (not k + 1) restarts the difference.
     """
 
-    #: Bounds of the estimate [1].
+    #: Bounds of the estimates [1].
     BOUNDS = (0.5, 2.0)
 
     def __init__(self, problem: PlaneChangeProblem, settings: GuidanceSettings,
@@ -216,27 +229,30 @@ class DensityEstimator:
         self.settings = settings
         self.step_s = float(step_s)
         self.function = drag_ratio_function(problem)
-        #: The estimate [1] and the number of steps it has taken.
+        #: The density estimate [1], the lift-coefficient estimate [1], the steps taken.
         self.scale = 1.0
+        self.lift_scale = 1.0
         self.samples = 0
         self._previous: tuple[int, np.ndarray] | None = None
 
     def observe(self, step: int, x: np.ndarray) -> float:
-        """Take the state ``x`` (14 rigid-body states) of step ``step``; return the estimate."""
+        """Take the state ``x`` (14 rigid-body states) of step ``step``; return the density."""
         x = np.asarray(x, dtype=float)
         previous, self._previous = self._previous, (step, x)
         if previous is None or previous[0] != step - 1:
             return self.scale
-        ratio, drag = (float(v) for v in self.function(previous[1], x, self.step_s))
-        if not (drag >= self.settings.density_min_drag_m_s2 and math.isfinite(ratio)):
+        ratio, drag, lift = (float(v) for v in self.function(previous[1], x, self.step_s))
+        if not (drag >= self.settings.density_min_drag_m_s2 and math.isfinite(ratio)
+                and math.isfinite(lift)):
             return self.scale
         low, high = self.BOUNDS
-        ratio = min(max(ratio, low), high)
+        ratio, lift = min(max(ratio, low), high), min(max(lift, low), high)
         if self.samples == 0:
-            self.scale = ratio
+            self.scale, self.lift_scale = ratio, lift
         else:
             gain = min(1.0, self.step_s / self.settings.density_time_constant_s)
             self.scale += gain * (ratio - self.scale)
+            self.lift_scale += gain * (lift - self.lift_scale)
         self.samples += 1
         return self.scale
 
@@ -374,7 +390,7 @@ class ClosedLoopPlanner:
 
     def observe(self, guidance: ClosedLoopGuidance, step: int, x: np.ndarray) -> None:
         """Take the 6-DOF state ``x`` of every step ``step`` (the density estimate)."""
-        if not guidance.settings.density_estimate:
+        if not (guidance.settings.density_estimate or guidance.settings.lift_estimate):
             return
         if self.density is None:
             self.density = DensityEstimator(self.replanner.problem, guidance.settings,
@@ -395,26 +411,31 @@ class ClosedLoopPlanner:
         initial = np.concatenate([measured, attitude])
         guess = self.replanner.guess(self._previous, t_plan - self._origin_s, self._heading)
         plan_id = guidance.next_id
-        scale = 1.0 if self.density is None else self.density.scale
+        settings = guidance.settings
+        scale = (self.density.scale if self.density is not None and settings.density_estimate
+                 else 1.0)
+        lift_scale = (self.density.lift_scale
+                      if self.density is not None and settings.lift_estimate else 1.0)
         started = time.perf_counter()
         try:
-            remaining = (guidance.open_loop_exit_time_s
-                         + guidance.settings.replan_max_exit_delay_s - t_s)
-            solved = self.replanner.solve(t_plan, initial, guess, accelerations, scale,
-                                          remaining)
+            exit_s = guidance.open_loop_exit_time_s - t_s
+            solved = self.replanner.solve(
+                t_plan, initial, guess, accelerations, scale,
+                exit_s + settings.replan_max_exit_delay_s, lift_scale,
+                max(1.0, exit_s - settings.replan_max_exit_advance_s))
         except PlannerError as error:
             iterate = error.iterate
             record = ReplanRecord(plan_id, step, t_s, error.status, False, error.iterations,
                                   iterate.solve_time_s if iterate is not None
                                   else time.perf_counter() - started, density_scale=scale,
-                                  relaxed=tuple(self.replanner.relaxed))
+                                  relaxed=tuple(self.replanner.relaxed), lift_scale=lift_scale)
             guidance.apply(record, None)
             return record, None
         solution = solved.solution
         record = ReplanRecord(plan_id, step, t_s, solution.status, True, solution.iterations,
                               solution.solve_time_s, solved.propellant_fraction,
                               exit_time_of(solved.profiles, self.start_s), scale,
-                              tuple(self.replanner.relaxed))
+                              tuple(self.replanner.relaxed), lift_scale)
         guidance.apply(record, pass_samples(solved.profiles, self.start_s))
         self._previous, self._origin_s, self._heading = solution, t_plan, solved.heading_rad
         self.plans[plan_id] = solved

@@ -371,7 +371,7 @@ def replan_histories(records: Sequence[Mapping[str, Any]], plans: Mapping[int, A
     ``records`` are the attempts (:meth:`~.closed_loop.ReplanRecord.as_dict`), ``plans`` the
     accepted re-plans' profiles by plan id. ``replan/record/<field>``: one value per attempt
     (``plan_id``, ``time_s`` on the plan's axis, ``accepted`` 1 or 0, ``iterations``,
-    ``density_scale`` the density estimate it was solved with);
+    ``density_scale`` and ``lift_scale`` the estimates it was solved with);
     ``replan/<profile>``: the samples of every accepted re-plan, one after the other, with its
     id in ``replan/plan_id`` (the profiles :data:`REPLAN_PROFILE_KEYS`).
     """
@@ -383,7 +383,9 @@ def replan_histories(records: Sequence[Mapping[str, Any]], plans: Mapping[int, A
            'replan/record/iterations': np.array([r['iterations'] for r in records],
                                                 dtype=float),
            'replan/record/density_scale': np.array([r['density_scale'] for r in records],
-                                                   dtype=float)}
+                                                   dtype=float),
+           'replan/record/lift_scale': np.array([r['lift_scale'] for r in records],
+                                                dtype=float)}
     ids = sorted(plans)
     if ids:
         lengths = [np.asarray(plans[i]['time_s']).size for i in ids]

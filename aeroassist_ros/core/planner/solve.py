@@ -288,7 +288,8 @@ class OcpSolver:
               on_iteration: Callable[[IterationReport], Any] | None = None,
               initial_state: np.ndarray | None = None,
               initial_controls: Mapping[int, float] | None = None,
-              final_time_max_s: float | None = None) -> OcpSolution:
+              final_time_max_s: float | None = None,
+              final_time_min_s: float | None = None) -> OcpSolution:
         """
         Run IPOPT from ``guess`` with the given constants (defaults for those not named).
 
@@ -300,7 +301,8 @@ class OcpSolver:
         inputs of the built program, so a new initial state needs no rebuild (re-planning from
         a measured state); ``initial_controls`` (control index -> value, SI) fixes controls of
         the first control sample the same way. ``final_time_max_s`` lowers the upper bound of
-        a free final time for this solve only [s].
+        a free final time for this solve only [s], ``final_time_min_s`` raises its lower bound
+        (never above the upper one).
 
         Raises
         ------
@@ -312,12 +314,18 @@ class OcpSolver:
         """
         nlp = self.nlp
         lbw, ubw = nlp.lbw, nlp.ubw
-        if initial_state is not None or initial_controls or final_time_max_s is not None:
+        bounded = final_time_max_s is not None or final_time_min_s is not None
+        if initial_state is not None or initial_controls or bounded:
             lbw, ubw = lbw.copy(), ubw.copy()
-        if final_time_max_s is not None and nlp.final_time_index >= 0:
+        if bounded and nlp.final_time_index >= 0:
             tf = self.problem.final_time
             k = nlp.final_time_index
-            ubw[k] = max(lbw[k], min(ubw[k], (float(final_time_max_s) - tf.offset) / tf.scale))
+            if final_time_max_s is not None:
+                ubw[k] = max(lbw[k], min(ubw[k], (float(final_time_max_s) - tf.offset)
+                                         / tf.scale))
+            if final_time_min_s is not None:
+                lbw[k] = min(ubw[k], max(lbw[k], (float(final_time_min_s) - tf.offset)
+                                         / tf.scale))
         if initial_state is not None:
             xs, xo = self.problem.scales('states')
             first = nlp.state_index[0]

@@ -17,7 +17,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..interfaces import AeroCoefficients, AerodynamicModel, ControlDeflections
-from ...numerics.ops import ops_for
+from ...numerics.ops import is_symbolic, ops_for
 
 __all__ = ['ScaledAerodynamics']
 
@@ -26,18 +26,24 @@ class ScaledAerodynamics:
     """
     ``base`` with C_L multiplied by ``lift_scale`` and C_D by ``drag_scale`` (module docstring).
 
+    Each factor is a float > 0 [1] or a CasADi symbol (a constant of a program).
+
     Every other attribute (reference lengths and area, heating, wall temperature, ...) is the
     base model's.
     """
 
-    def __init__(self, base: AerodynamicModel, lift_scale: float = 1.0,
-                 drag_scale: float = 1.0) -> None:
+    def __init__(self, base: AerodynamicModel, lift_scale: Any = 1.0,
+                 drag_scale: Any = 1.0) -> None:
+        scales = []
         for name, value in (('lift_scale', lift_scale), ('drag_scale', drag_scale)):
+            if is_symbolic(value):  # a constant of a program (a re-plan's estimate)
+                scales.append(value)
+                continue
             if not value > 0.0:
                 raise ValueError(f'{name}: must be > 0, got {value!r}')
+            scales.append(float(value))
         self.base = base
-        self.lift_scale = float(lift_scale)
-        self.drag_scale = float(drag_scale)
+        self.lift_scale, self.drag_scale = scales
 
     def __getattr__(self, name: str) -> Any:
         if name == 'base':  # not set yet (copy, pickle): no recursion

@@ -27,6 +27,7 @@ from ....dynamics.propagation import altitude_crossing, propagate, PropagatorCon
 from ....earth.constants import DEG
 from ....earth.frames import DEFAULT_EARTH, Earth
 from ....earth.kepler import apoapsis_state, coast_to_radius, relative_state, state_to_inertial
+from ....models.aero.scaled import ScaledAerodynamics
 from ....models.atmosphere.scaled import ScaledAtmosphere
 from ....models.interfaces import AerodynamicModel, AtmosphereModel
 from ....models.vehicle import Vehicle
@@ -48,12 +49,14 @@ CONSTANT_NAMES = ('delta_i_rad', 'heat_rate_limit_W_m2', 'wall_temperature_limit
                   'thrust_regularization', 'entry_speed_correction_m_s',
                   'entry_flight_path_correction_rad', 'entry_heading_correction_rad',
                   'entry_latitude_correction_rad', 'apoapsis_radius_correction_m',
-                  'density_scale')
+                  'density_scale', 'lift_scale')
 #: The coast corrections (drag above the interface), in CONSTANT_NAMES order.
 CORRECTION_NAMES = CONSTANT_NAMES[4:9]
 #: Index of the density scale k in the constants: the planning atmosphere's density times k
 #: (1 for a plan; a re-plan's estimate of the world's, :mod:`...mission.closed_loop`).
 DENSITY_SCALE = CONSTANT_NAMES.index('density_scale')
+#: Index of the lift scale of the planning vehicle's C_L (1 for a plan; a re-plan's estimate).
+LIFT_SCALE = CONSTANT_NAMES.index('lift_scale')
 #: Small speed [m/s] that keeps |Delta v| differentiable at zero.
 _IMPULSE_EPS_M_S = 1e-3
 
@@ -354,7 +357,8 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
     constants = {'delta_i_rad': c.delta_i_deg * DEG, 'heat_rate_limit_W_m2': q_max,
                  'wall_temperature_limit_K': tw_max,
                  'thrust_regularization': c.thrust_regularization,
-                 **dict.fromkeys(CORRECTION_NAMES, 0.0), 'density_scale': 1.0}
+                 **dict.fromkeys(CORRECTION_NAMES, 0.0), 'density_scale': 1.0,
+                 'lift_scale': 1.0}
     margin = 1.0 - c.heating_margin
 
     def scaled(k: Any) -> AtmosphereModel:
@@ -367,7 +371,8 @@ def plane_change_problem(config: PlaneChangeConfig, vehicle: Vehicle, atmosphere
 
     def dynamics(x: Any, u: Any, p: Any, k: Any) -> Any:
         flight = ca.vertcat(x[FLIGHT_STATES], x[FLIGHT_STATES + 1], u[2])
-        return ca.vertcat(point_mass_rhs(x[:FLIGHT_STATES], flight, prop, aero, scaled(k),
+        lifted = ScaledAerodynamics(aero, k[LIFT_SCALE])
+        return ca.vertcat(point_mass_rhs(x[:FLIGHT_STATES], flight, prop, lifted, scaled(k),
                                          earth), x[FLIGHT_STATES + 2], x[FLIGHT_STATES + 3],
                           u[0], u[1])
 

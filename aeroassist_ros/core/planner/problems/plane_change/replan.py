@@ -93,17 +93,27 @@ class GuidanceSettings(Config):
         200.0, unit='s', minimum=0.0, maximum=100_000.0,
         description='A re-plan leaves the atmosphere at most this long after the open-loop '
                     'plan does (the inverse-simulated window keeps the open-loop length)')
+    replan_max_exit_advance_s: float = param(
+        200.0, unit='s', minimum=0.0, maximum=100_000.0,
+        description='A re-plan leaves the atmosphere at most this long before the open-loop '
+                    'plan does (the inverse-simulated window keeps the open-loop length)')
     density_estimate: bool = param(
-        False, unit='',
+        True, unit='',
         description='Re-plan in the planning atmosphere scaled by the density estimated from '
                     'the measured drag (false: the planning atmosphere as it is)')
+    lift_estimate: bool = param(
+        True, unit='',
+        description='Re-plan with the planning vehicle\'s lift coefficient scaled by the '
+                    'ratio of the measured lift-to-drag ratio to the planned one (false: '
+                    'the vehicle as it is)')
     density_time_constant_s: float = param(
         10.0, unit='s', minimum=0.1, maximum=10_000.0,
-        description='Time constant of the first-order filter of the measured-to-planned drag '
-                    'ratio (the density estimate)')
+        description='Time constant of the first-order filters of the measured-to-planned drag '
+                    'and lift-to-drag ratios (the density and lift estimates)')
     density_min_drag_m_s2: float = param(
         0.01, unit='m/s^2', minimum=0.0, maximum=100.0,
-        description='The density estimate takes the steps whose planned drag deceleration '
+        description='The density and lift estimates take the steps whose planned drag '
+                    'deceleration '
                     'is at least this (above: too thin an atmosphere to measure)')
 
     @property
@@ -237,7 +247,9 @@ class Replanner:
     def solve(self, start_s: float, initial_state: np.ndarray, guess: InitialGuess,
               initial_accelerations: np.ndarray | None = None,
               density_scale: float = 1.0,
-              remaining_max_s: float | None = None) -> ReplanSolution:
+              remaining_max_s: float | None = None,
+              lift_scale: float = 1.0,
+              remaining_min_s: float | None = None) -> ReplanSolution:
         """
         Re-plan the pass from ``initial_state`` at ``start_s`` on the plan's axis.
 
@@ -259,6 +271,11 @@ class Replanner:
             DensityEstimator`).
         remaining_max_s
             Upper bound of the remaining pass for this re-plan [s] (None: the problem's).
+        lift_scale
+            The factor on the planning vehicle's lift coefficient for this re-plan [1] (the
+            lift estimate of the same estimator).
+        remaining_min_s
+            Lower bound of the remaining pass for this re-plan [s] (None: the problem's).
 
         Raises
         ------
@@ -274,16 +291,17 @@ class Replanner:
             u_lo, u_hi = self.ocp.bounds('controls')
             controls = {i: float(np.clip(value, u_lo[i], u_hi[i]))
                         for i, value in enumerate(np.asarray(initial_accelerations)[:2])}
-        constants = self.constants_for(x0, density_scale)
+        constants = self.constants_for(x0, density_scale, lift_scale)
         solution = self.solver.solve(guess, constants, initial_state=x0,
                                      initial_controls=controls,
-                                     final_time_max_s=remaining_max_s)
+                                     final_time_max_s=remaining_max_s,
+                                     final_time_min_s=remaining_min_s)
         return self.result(start_s, solution, constants)
 
-    def constants_for(self, initial_state: np.ndarray, density_scale: float = 1.0
-                      ) -> dict[str, float]:
+    def constants_for(self, initial_state: np.ndarray, density_scale: float = 1.0,
+                      lift_scale: float = 1.0) -> dict[str, float]:
         """
-        Return the constants of a re-plan from ``initial_state`` with ``density_scale``.
+        Return the constants of a re-plan from ``initial_state`` with the estimates' scales.
 
         The heating limits are imposed ``heating_margin`` below the vehicle's. A vehicle that
         flew a plan in a world denser than that plan's model can start a re-plan above that
@@ -294,13 +312,15 @@ class Replanner:
         for this re-plan,
         never beyond the vehicle's own limit (the margin used up, not exceeded);
         :attr:`relaxed` names the limits raised (empty: none). Only with the density estimate
-        (``density_estimate``), whose changing scale puts starts over the margin: in the
+        or the lift estimate (``density_estimate``, ``lift_estimate``), whose changing
+        scales put starts over the margin: in the
         nominal world the raises ratchet up (each re-plan starts a little above the last
         one's bound), 1658 K against 1649 K measured over the 10 deg pass.
         """
-        constants = dict(self.constants, density_scale=float(density_scale))
+        constants = dict(self.constants, density_scale=float(density_scale),
+                         lift_scale=float(lift_scale))
         self.relaxed = []
-        if not self.settings.density_estimate:
+        if not (self.settings.density_estimate or self.settings.lift_estimate):
             return constants
         margin = 1.0 - self.problem.config.heating_margin
         start = self.heating(np.asarray(initial_state, dtype=float)[:, None], constants)
