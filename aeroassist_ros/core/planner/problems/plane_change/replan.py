@@ -103,7 +103,7 @@ class GuidanceSettings(Config):
                     'the measured drag (false: the planning atmosphere as it is)')
     lift_estimate: bool = param(
         True, unit='',
-        description='Re-plan with the planning vehicle\'s lift coefficient scaled by the '
+        description='Re-plan with the lift coefficient of the planning vehicle scaled by the '
                     'ratio of the measured lift-to-drag ratio to the planned one (false: '
                     'the vehicle as it is)')
     density_time_constant_s: float = param(
