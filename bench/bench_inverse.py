@@ -6,7 +6,8 @@ Benchmark of the inverse simulation (core only): steps per second, wall time, gr
 Prints, for each of the paper's maneuvers (scenarios case1 ... case3_redundant), the median
 over ``--repeats`` runs of: the inverse steps per second (c.g. and attitude levels, the
 verification integration excluded, as the issue asks), the wall time of the whole run
-(integration and I/O included) and the peak resident memory; then the time per step of case 1
+(integration and I/O included) and the peak resident memory, and the redundant problem's rate
+as a share of the nominal one's (case 3, same invocation); then the time per step of case 1
 at growing durations (linear growth means a constant time per step). Each run is a separate
 process, so memory and caches do not leak between runs; the compiled functions are built
 once beforehand (their disk cache is what a user's second run sees).
@@ -22,6 +23,8 @@ import sys
 
 SCENARIOS = ('case1', 'case1_onoff', 'case2', 'case3_nominal', 'case3_redundant')
 TARGET_STEPS_PER_S = 5000.0
+#: The redundant problem's steps/s over the nominal one's, in the same invocation [1].
+REDUNDANT_RATIO_TARGET = 0.5
 
 
 def worker(name: str, duration: float | None) -> None:
@@ -77,6 +80,10 @@ def main() -> int:
         print(f'  {name:16s} {runs[0]["steps"]:6d} {rate:9.0f} '
               f'{statistics.median(r["wall_s"] for r in runs):9.2f} '
               f'{max(r["peak_mb"] for r in runs):14.0f}')
+    nominal, redundant = (rates[SCENARIOS.index(n)] for n in ('case3_nominal', 'case3_redundant'))
+    print(f'  case3_redundant at {100.0 * redundant / nominal:.0f} % of the steps/s of '
+          f'case3_nominal (target at least {100.0 * REDUNDANT_RATIO_TARGET:.0f} %: '
+          f'{"met" if redundant >= REDUNDANT_RATIO_TARGET * nominal else "missed"})')
     print(f'  target {TARGET_STEPS_PER_S:.0f} steps/s: '
           f'{"met" if min(rates) >= TARGET_STEPS_PER_S else "missed"} '
           f'(lowest {min(rates):.0f} steps/s)')
