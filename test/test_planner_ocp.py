@@ -101,6 +101,23 @@ def test_minimum_time_is_bang_bang_with_free_final_time(name):
     np.testing.assert_allclose(u, [1.0, 1.0, -1.0, -1.0], atol=1e-4)
 
 
+def test_final_time_bounds_of_one_solve_hold_for_that_solve_only():
+    """Minimum time (optimum 2 s) under a lower bound of 3 s, an upper one of 2.5 s, none."""
+    problem = double_integrator(
+        control=Variable('acceleration_m_s2', 'm/s^2', -1.0, 1.0),
+        final_time=Variable('final_time_s', 's', 0.1, 10.0, 1.0),
+        initial_state={'position_m': 0.0, 'speed_m_s': 0.0},
+        final_state={'position_m': 1.0, 'speed_m_s': 0.0},
+        mayer=lambda x0, xf, p, tf: tf)
+    solver = OcpSolver(problem, TRANSCRIPTIONS['radau']())
+    guess = InitialGuess.linear(problem, 3.0)
+    assert solver.solve(guess, final_time_min_s=3.0).final_time_s == pytest.approx(3.0)
+    assert solver.solve(guess, final_time_max_s=2.5).final_time_s == pytest.approx(2.0)
+    with pytest.raises(PlannerError):
+        solver.solve(guess, final_time_max_s=1.5)  # shorter than the fastest transfer
+    assert solver.solve(guess).final_time_s == pytest.approx(2.0, rel=1e-6)
+
+
 # -- a static parameter in a boundary condition, no control: a vertical throw -----------------
 
 def test_static_parameter_in_boundary_condition():

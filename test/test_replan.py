@@ -16,8 +16,8 @@ import math
 
 from aeroassist_ros.core.dynamics.rigid_body import point_mass_state_from_rigid_body
 from aeroassist_ros.core.earth.frames import DEFAULT_EARTH
-from aeroassist_ros.core.mission.closed_loop import (DensityEstimator, drag_ratio_function,
-                                                     law_at, switched_laws)
+from aeroassist_ros.core.mission.closed_loop import (law_at, load_ratio_function,
+                                                     LoadEstimator, switched_laws)
 from aeroassist_ros.core.mission.optimal import (pass_problem, plan_for_scenario,
                                                  run_optimal_scenario)
 from aeroassist_ros.core.mission.scenarios import load_scenario
@@ -143,14 +143,14 @@ def test_the_estimates_measure_the_worlds_density_and_lift(plan, closed, open_lo
     solved with them. The nominal world's steps give 1 to 1e-4.
     """
     scenario, histories, summary = closed
-    function = drag_ratio_function(plan.problem)
+    function = load_ratio_function(plan.problem)
     dt = scenario.config.inverse.step_s
     x = open_loop[1]['state/x']
     ratios = np.array([float(function(x[k - 1], x[k], dt)[0]) for k in range(1, x.shape[0])])
     np.testing.assert_allclose(ratios, 1.1, rtol=5e-3)
     lift = np.array([float(function(x[k - 1], x[k], dt)[2]) for k in range(1, x.shape[0])])
     np.testing.assert_allclose(lift, 0.97, rtol=5e-3)
-    estimator = DensityEstimator(plan.problem, scenario.config.guidance, dt)
+    estimator = LoadEstimator(plan.problem, scenario.config.guidance, dt)
     for k in range(x.shape[0]):
         estimator.observe(k, x[k])
     assert estimator.samples == x.shape[0] - 1

@@ -46,8 +46,8 @@ from ..planner.problems.plane_change.replan import (DENSE_SPAN_S, DENSE_STEP_S,
 from ..planner.solve import PlannerError
 
 __all__ = ['ClosedLoopGuidance', 'ClosedLoopPlanner', 'DENSE_SPAN_S', 'DENSE_STEP_S',
-           'DensityEstimator', 'ReplanRecord', 'SWITCH_GAP_S', 'drag_ratio_function',
-           'exit_time_of', 'law_along', 'law_at', 'pass_samples', 'switched_laws']
+           'LoadEstimator', 'ReplanRecord', 'SWITCH_GAP_S', 'exit_time_of', 'law_along',
+           'law_at', 'load_ratio_function', 'pass_samples', 'switched_laws']
 
 #: The samples before the dense span (:data:`DENSE_SPAN_S`, :data:`DENSE_STEP_S` of the
 #: re-plan module) closer than this to it are dropped [s].
@@ -164,7 +164,7 @@ def exit_time_of(profiles: dict[str, np.ndarray], start_s: float) -> float:
     return float(np.max(t[np.asarray(profiles['phase']) == 1])) - start_s
 
 
-def drag_ratio_function(problem: PlaneChangeProblem) -> ca.Function:
+def load_ratio_function(problem: PlaneChangeProblem) -> ca.Function:
     """
     Return ``(x_0, x_1, dt) -> (D_measured / D_planned, D_planned / m, (L/D)_m / (L/D)_p)``.
 
@@ -199,17 +199,17 @@ def drag_ratio_function(problem: PlaneChangeProblem) -> ca.Function:
     _, alpha, _ = aerodynamic_angles(dcm_BE @ v)
     state = ca.vertcat(speed, 0.0, 0.0, 0.0, 0.0, ca.norm_2(r), mass)
     planned_lift, planned_drag = aero_forces(problem, state, alpha)
-    return ca.Function('drag_ratio', [x_0, x_1, dt],
+    return ca.Function('load_ratios', [x_0, x_1, dt],
                        [drag / planned_drag, planned_drag / mass,
                         (lift / drag) / (ca.fabs(planned_lift) / planned_drag)],
                        ['x_0', 'x_1', 'dt'], ['ratio', 'planned_drag_m_s2', 'lift_ratio'])
 
 
-class DensityEstimator:
+class LoadEstimator:
     """
     The world's density and lift relative to the planning model's, from the measured loads.
 
-    Each step the drag ratio and the lift-to-drag ratio of :func:`drag_ratio_function` over
+    Each step the drag ratio and the lift-to-drag ratio of :func:`load_ratio_function` over
     the step just flown are filtered (first order, time constant ``density_time_constant_s``;
     the first step taken sets the estimates) when the planned drag deceleration is at least
     ``density_min_drag_m_s2`` (thinner air is not measured). The estimates start at 1, stay
@@ -228,7 +228,7 @@ class DensityEstimator:
                  step_s: float) -> None:
         self.settings = settings
         self.step_s = float(step_s)
-        self.function = drag_ratio_function(problem)
+        self.function = load_ratio_function(problem)
         #: The density estimate [1], the lift-coefficient estimate [1], the steps taken.
         self.scale = 1.0
         self.lift_scale = 1.0
@@ -373,8 +373,8 @@ class ClosedLoopPlanner:
                  start_s: float) -> None:
         self.replanner = Replanner(plan.problem, transcription, settings, plan.constants)
         self.start_s = float(start_s)
-        #: The density estimate (built at the first :meth:`observe`, from the step).
-        self.density: DensityEstimator | None = None
+        #: The density and lift estimates (built at the first :meth:`observe`, from the step).
+        self.estimator: LoadEstimator | None = None
         self.earth = plan.problem.earth
         self._previous = plan.solution
         self._origin_s = float(plan.entry_time_s)
@@ -389,13 +389,13 @@ class ClosedLoopPlanner:
         return open_loop if flown is None else flown.impulse_up_east_north_m_s
 
     def observe(self, guidance: ClosedLoopGuidance, step: int, x: np.ndarray) -> None:
-        """Take the 6-DOF state ``x`` of every step ``step`` (the density estimate)."""
+        """Take the 6-DOF state ``x`` of every step ``step`` (the density and lift estimates)."""
         if not (guidance.settings.density_estimate or guidance.settings.lift_estimate):
             return
-        if self.density is None:
-            self.density = DensityEstimator(self.replanner.problem, guidance.settings,
-                                            guidance.step_s)
-        self.density.observe(step, x)
+        if self.estimator is None:
+            self.estimator = LoadEstimator(self.replanner.problem, guidance.settings,
+                                           guidance.step_s)
+        self.estimator.observe(step, x)
 
     def replan(self, guidance: ClosedLoopGuidance, step: int, x: np.ndarray
                ) -> tuple[ReplanRecord, ReplanSolution | None]:
@@ -412,10 +412,10 @@ class ClosedLoopPlanner:
         guess = self.replanner.guess(self._previous, t_plan - self._origin_s, self._heading)
         plan_id = guidance.next_id
         settings = guidance.settings
-        scale = (self.density.scale if self.density is not None and settings.density_estimate
+        scale = (self.estimator.scale if self.estimator is not None and settings.density_estimate
                  else 1.0)
-        lift_scale = (self.density.lift_scale
-                      if self.density is not None and settings.lift_estimate else 1.0)
+        lift_scale = (self.estimator.lift_scale
+                      if self.estimator is not None and settings.lift_estimate else 1.0)
         started = time.perf_counter()
         try:
             exit_s = guidance.open_loop_exit_time_s - t_s

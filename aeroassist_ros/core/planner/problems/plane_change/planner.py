@@ -54,11 +54,14 @@ class WarmStartSolver(OcpSolver):
               on_iteration: Callable[[IterationReport], Any] | None = None,
               initial_state: np.ndarray | None = None,
               initial_controls: Mapping[int, float] | None = None,
-              final_time_max_s: float | None = None) -> Any:
+              final_time_max_s: float | None = None,
+              final_time_min_s: float | None = None) -> Any:
         """Re-solve from ``guess`` (an OcpSolution of this transcription) and its multipliers."""
-        if initial_state is not None or initial_controls or final_time_max_s is not None:
+        if (initial_state is not None or initial_controls or final_time_max_s is not None
+                or final_time_min_s is not None):
             raise ValueError('WarmStartSolver: a re-solve keeps the bounds of the program (no '
-                             'initial_state, initial_controls or final_time_max_s)')
+                             'initial_state, initial_controls, final_time_max_s or '
+                             'final_time_min_s)')
         nlp = self.nlp
         w0 = self.initial_point(guess)
         if w0 is not guess.decision and guess.decision.size != w0.size:

@@ -268,7 +268,7 @@ class Replanner:
         density_scale
             The factor on the planning atmosphere's density for this re-plan [1] (the
             estimate of the world's, :class:`~aeroassist_ros.core.mission.closed_loop.
-            DensityEstimator`).
+            LoadEstimator`).
         remaining_max_s
             Upper bound of the remaining pass for this re-plan [s] (None: the problem's).
         lift_scale
