@@ -188,15 +188,18 @@ def test_terminate_sends_sigterm_to_every_running_child(wait_for):
     assert 'killed by SIGTERM' in outcome[0].reason
 
 
-def test_a_child_that_does_not_end_cleanly_is_named_in_the_reason():
+def test_a_child_that_does_not_end_cleanly_is_named_in_the_reason(tmp_path):
     """The main child finishes, but another fails when stopped: the run fails and says who."""
     class NoStop:
         requested = False
         signal_name = None
 
-    main = (sys.executable, '-c', 'import time; time.sleep(2)')
-    failing = (sys.executable, '-c', 'import signal, sys, time; '
-               'signal.signal(signal.SIGINT, lambda *_: sys.exit(3)); time.sleep(60)')
+    ready = tmp_path / 'ready'  # the failing child's handler is installed
+    main = (sys.executable, '-c', 'import pathlib, time\n'
+            f'while not pathlib.Path({str(ready)!r}).exists(): time.sleep(0.05)')
+    failing = (sys.executable, '-c', 'import pathlib, signal, sys, time; '
+               'signal.signal(signal.SIGINT, lambda *_: sys.exit(3)); '
+               f'pathlib.Path({str(ready)!r}).touch(); time.sleep(60)')
     result = sup.Supervisor([sup.ChildSpec('b', failing), sup.ChildSpec('a', main, role='main')],
                             out=io.StringIO(), err=io.StringIO()).run(NoStop())
     assert not result.ok

@@ -21,6 +21,7 @@ from aeroassist_ros.core.mission.closed_loop import (law_at, load_ratio_function
 from aeroassist_ros.core.mission.optimal import (pass_problem, plan_for_scenario,
                                                  run_optimal_scenario)
 from aeroassist_ros.core.mission.scenarios import load_scenario
+from aeroassist_ros.core.planner.problems.plane_change.replan import GuidanceSettings
 from aeroassist_ros.core.planner.solve import OcpSolver
 import numpy as np
 import pytest
@@ -172,6 +173,19 @@ def test_the_estimates_measure_the_worlds_density_and_lift(plan, closed, open_lo
     np.testing.assert_allclose(ratios[:, [0, 2]], 1.0, atol=1e-4)
 
 
+def test_a_small_planned_lift_or_a_bad_drag_gives_no_lift_sample(plan):
+    """The lift sample needs a planned L/D of 0.1 and a positive drag; the density does not."""
+    estimator = LoadEstimator(plan.problem, GuidanceSettings(), 0.1)
+    # (drag ratio, planned drag [m/s^2], L/D ratio, planned L/D, measured drag [N]) per step
+    samples = iter([(1.1, 1.0, 5.0, 0.05, 100.0), (1.1, 1.0, 0.9, 1.5, -1.0),
+                    (1.1, 1.0, 0.95, 1.5, 100.0)])
+    estimator.function = lambda *_: next(samples)
+    for k in range(4):
+        estimator.observe(k, np.zeros(14))
+    assert estimator.samples == 3 and estimator.scale == pytest.approx(1.1)
+    assert estimator.lift_samples == 1 and estimator.lift_scale == 0.95
+
+
 def test_without_the_estimates_a_replan_keeps_the_planning_model(plan):
     scenario = load_scenario('optimal_10deg', SHORT + REPLAN + [
         'guidance.density_estimate=false', 'guidance.lift_estimate=false'])
@@ -195,7 +209,7 @@ def test_a_replan_that_starts_over_a_heating_limit_raises_it_to_the_start_only(p
     from aeroassist_ros.core.models.atmosphere.scaled import ScaledAtmosphere
     from aeroassist_ros.core.planner.problems.plane_change import plane_change_transcription
     from aeroassist_ros.core.planner.problems.plane_change.replan import (
-        GuidanceSettings, RELAXATION_HEADROOM, Replanner)
+        RELAXATION_HEADROOM, Replanner)
     problem = plan.problem
     replanner = Replanner(problem, plane_change_transcription(problem.config.transcription),
                           GuidanceSettings(replan_period_s=100.0, density_estimate=True),

@@ -1,8 +1,10 @@
 # The optimal 10 deg plane change flown closed loop (optimal_10deg_closed_loop) through the
 # dispersed world of optimal_10deg_dispersed: density 15 % above the planning model with a 5 %
 # altitude-correlated perturbation, 5 % less lift, the window entered 0.05 deg steeper. The
-# planner re-plans from the measured 6-DOF state with its own (nominal) model: it sees the world
-# only through the state.
+# planner re-plans from the measured 6-DOF state with its own (nominal) model, its density and
+# lift scaled by those it measures on the 6-DOF (guidance.density_estimate and lift_estimate,
+# on by default; --set guidance.density_estimate=false --set guidance.lift_estimate=false
+# re-plans with the model as it is): it sees the world only through the state.
 kind: optimal
 description: 'Optimal 10 deg plane change re-planned during the pass through a dispersed world (density +15 %, lift -5 %, entry -0.05 deg)'
 vehicle: reference_spacecraft

@@ -166,7 +166,10 @@ def exit_time_of(profiles: dict[str, np.ndarray], start_s: float) -> float:
 
 def load_ratio_function(problem: PlaneChangeProblem) -> ca.Function:
     """
-    Return ``(x_0, x_1, dt) -> (D_measured / D_planned, D_planned / m, (L/D)_m / (L/D)_p)``.
+    Return ``(x_0, x_1, dt) -> (D_m / D_p, D_p / m, (L/D)_m / (L/D)_p, (L/D)_p, D_m)``.
+
+    The measured (m) and planned (p) drag ratio, planned drag deceleration [m/s^2], ratio of the
+    lift-to-drag ratios, planned lift-to-drag ratio, measured drag [N].
 
     ``x_0``, ``x_1``: the 14 rigid-body states at the ends of a step of ``dt`` [s]. The mean
     acceleration (v_1 - v_0) / dt, ECEF, less the vacuum one at the step's midpoint (gravity,
@@ -179,8 +182,10 @@ def load_ratio_function(problem: PlaneChangeProblem) -> ca.Function:
     density of the world relative to the planning atmosphere's, times the drag coefficient's
     (the estimate cannot tell them apart, as no drag-based estimate can); the ratio of the
     lift-to-drag ratios is the world's lift coefficient relative to the model's, whatever the
-    density (the lift-to-drag estimate of entry guidance). The midpoint rule is second order in
-    dt: at dt = 0.1 s its error is far below the drag of the thinnest air the estimate takes.
+    density (the lift-to-drag estimate of entry guidance; with a drag-coefficient error, the
+    C_L ratio over the C_D ratio, whose C_D part the drag ratio then carries). The midpoint
+    rule is second order in dt: at dt = 0.1 s its error is far below the drag of the thinnest
+    air the estimate takes.
     """
     x_0, x_1, dt = ca.SX.sym('x_0', 14), ca.SX.sym('x_1', 14), ca.SX.sym('dt')
     r = 0.5 * (x_0[0:3] + x_1[0:3])
@@ -199,10 +204,12 @@ def load_ratio_function(problem: PlaneChangeProblem) -> ca.Function:
     _, alpha, _ = aerodynamic_angles(dcm_BE @ v)
     state = ca.vertcat(speed, 0.0, 0.0, 0.0, 0.0, ca.norm_2(r), mass)
     planned_lift, planned_drag = aero_forces(problem, state, alpha)
+    planned_lift_to_drag = ca.fabs(planned_lift) / planned_drag
     return ca.Function('load_ratios', [x_0, x_1, dt],
                        [drag / planned_drag, planned_drag / mass,
-                        (lift / drag) / (ca.fabs(planned_lift) / planned_drag)],
-                       ['x_0', 'x_1', 'dt'], ['ratio', 'planned_drag_m_s2', 'lift_ratio'])
+                        (lift / drag) / planned_lift_to_drag, planned_lift_to_drag, drag],
+                       ['x_0', 'x_1', 'dt'], ['ratio', 'planned_drag_m_s2', 'lift_ratio',
+                                              'planned_lift_to_drag', 'drag_N'])
 
 
 class LoadEstimator:
@@ -212,7 +219,9 @@ class LoadEstimator:
     Each step the drag ratio and the lift-to-drag ratio of :func:`load_ratio_function` over
     the step just flown are filtered (first order, time constant ``density_time_constant_s``;
     the first step taken sets the estimates) when the planned drag deceleration is at least
-    ``density_min_drag_m_s2`` (thinner air is not measured). The estimates start at 1, stay
+    ``density_min_drag_m_s2`` (thinner air is not measured); the lift-to-drag ratio also
+    needs a planned L/D of at least :data:`MIN_LIFT_TO_DRAG` and a positive measured drag (a
+    small planned lift would blow the ratio up). The estimates start at 1, stay
     within [0.5, 2] and are held when no step is taken. A re-plan scales the planning
     atmosphere's density by :attr:`scale` (``density_estimate``: a density bias, as drag-based
     entry guidance does) and the planning vehicle's lift coefficient by :attr:`lift_scale`
@@ -223,16 +232,19 @@ class LoadEstimator:
 
     #: Bounds of the estimates [1].
     BOUNDS = (0.5, 2.0)
+    #: Smallest planned lift-to-drag ratio of a lift sample [1].
+    MIN_LIFT_TO_DRAG = 0.1
 
     def __init__(self, problem: PlaneChangeProblem, settings: GuidanceSettings,
                  step_s: float) -> None:
         self.settings = settings
         self.step_s = float(step_s)
         self.function = load_ratio_function(problem)
-        #: The density estimate [1], the lift-coefficient estimate [1], the steps taken.
+        #: The density estimate [1], the lift-coefficient estimate [1], the steps each took.
         self.scale = 1.0
         self.lift_scale = 1.0
         self.samples = 0
+        self.lift_samples = 0
         self._previous: tuple[int, np.ndarray] | None = None
 
     def observe(self, step: int, x: np.ndarray) -> float:
@@ -241,20 +253,25 @@ class LoadEstimator:
         previous, self._previous = self._previous, (step, x)
         if previous is None or previous[0] != step - 1:
             return self.scale
-        ratio, drag, lift = (float(v) for v in self.function(previous[1], x, self.step_s))
-        if not (drag >= self.settings.density_min_drag_m_s2 and math.isfinite(ratio)
-                and math.isfinite(lift)):
+        ratio, drag, lift, planned_lift_to_drag, measured_drag = (
+            float(v) for v in self.function(previous[1], x, self.step_s))
+        if not (drag >= self.settings.density_min_drag_m_s2 and math.isfinite(ratio)):
             return self.scale
         low, high = self.BOUNDS
-        ratio, lift = min(max(ratio, low), high), min(max(lift, low), high)
-        if self.samples == 0:
-            self.scale, self.lift_scale = ratio, lift
-        else:
-            gain = min(1.0, self.step_s / self.settings.density_time_constant_s)
-            self.scale += gain * (ratio - self.scale)
-            self.lift_scale += gain * (lift - self.lift_scale)
+        gain = min(1.0, self.step_s / self.settings.density_time_constant_s)
+        self.scale = _filtered(self.scale, min(max(ratio, low), high), gain, self.samples)
         self.samples += 1
+        if (planned_lift_to_drag >= self.MIN_LIFT_TO_DRAG and measured_drag > 0.0
+                and math.isfinite(lift)):
+            self.lift_scale = _filtered(self.lift_scale, min(max(lift, low), high), gain,
+                                        self.lift_samples)
+            self.lift_samples += 1
         return self.scale
+
+
+def _filtered(estimate: float, sample: float, gain: float, samples: int) -> float:
+    """First-order filter step: the first sample sets the estimate."""
+    return sample if samples == 0 else estimate + gain * (sample - estimate)
 
 
 class ClosedLoopGuidance:

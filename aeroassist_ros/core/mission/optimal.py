@@ -382,9 +382,10 @@ def replan_histories(records: Sequence[Mapping[str, Any]], plans: Mapping[int, A
            'replan/record/accepted': np.array([float(r['accepted']) for r in records]),
            'replan/record/iterations': np.array([r['iterations'] for r in records],
                                                 dtype=float),
-           'replan/record/density_scale': np.array([r['density_scale'] for r in records],
-                                                   dtype=float),
-           'replan/record/lift_scale': np.array([r['lift_scale'] for r in records],
+           # A record of a planner that predates an estimate has none: 1, the model's.
+           'replan/record/density_scale': np.array([r.get('density_scale', 1.0)
+                                                    for r in records], dtype=float),
+           'replan/record/lift_scale': np.array([r.get('lift_scale', 1.0) for r in records],
                                                 dtype=float)}
     ids = sorted(plans)
     if ids:
