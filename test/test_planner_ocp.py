@@ -83,16 +83,21 @@ def test_piecewise_constant_shooting_converges_to_the_analytic_cost():
 
 # -- minimum time with |u| <= 1: bang-bang, t_f = 2, switch at t = 1 ---------------------------
 
-@pytest.mark.parametrize('name', ['radau', 'shooting_constant'])
-def test_minimum_time_is_bang_bang_with_free_final_time(name):
-    # The switch falls on a mesh edge (even number of equal intervals), where both
-    # transcriptions represent a discontinuous control exactly.
-    problem = double_integrator(
+def minimum_time_problem():
+    """Rest to rest over 1 m in least time with |u| <= 1 m/s^2: t_f = 2 s (bang-bang)."""
+    return double_integrator(
         control=Variable('acceleration_m_s2', 'm/s^2', -1.0, 1.0),
         final_time=Variable('final_time_s', 's', 0.1, 10.0, 1.0),
         initial_state={'position_m': 0.0, 'speed_m_s': 0.0},
         final_state={'position_m': 1.0, 'speed_m_s': 0.0},
         mayer=lambda x0, xf, p, tf: tf)
+
+
+@pytest.mark.parametrize('name', ['radau', 'shooting_constant'])
+def test_minimum_time_is_bang_bang_with_free_final_time(name):
+    # The switch falls on a mesh edge (even number of equal intervals), where both
+    # transcriptions represent a discontinuous control exactly.
+    problem = minimum_time_problem()
     guess = InitialGuess.linear(problem, 3.0)
     solution = solve_ocp(problem, guess, TRANSCRIPTIONS[name]())
     assert solution.final_time_s == pytest.approx(2.0, rel=1e-6)
@@ -103,12 +108,7 @@ def test_minimum_time_is_bang_bang_with_free_final_time(name):
 
 def test_final_time_bounds_of_one_solve_hold_for_that_solve_only():
     """Minimum time (optimum 2 s) under a lower bound of 3 s, an upper one of 2.5 s, none."""
-    problem = double_integrator(
-        control=Variable('acceleration_m_s2', 'm/s^2', -1.0, 1.0),
-        final_time=Variable('final_time_s', 's', 0.1, 10.0, 1.0),
-        initial_state={'position_m': 0.0, 'speed_m_s': 0.0},
-        final_state={'position_m': 1.0, 'speed_m_s': 0.0},
-        mayer=lambda x0, xf, p, tf: tf)
+    problem = minimum_time_problem()
     solver = OcpSolver(problem, TRANSCRIPTIONS['radau']())
     guess = InitialGuess.linear(problem, 3.0)
     assert solver.solve(guess, final_time_min_s=3.0).final_time_s == pytest.approx(3.0)
