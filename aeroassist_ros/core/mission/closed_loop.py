@@ -407,7 +407,7 @@ class ClosedLoopPlanner:
 
     def observe(self, guidance: ClosedLoopGuidance, step: int, x: np.ndarray) -> None:
         """Take the 6-DOF state ``x`` of every step ``step`` (the density and lift estimates)."""
-        if not (guidance.settings.density_estimate or guidance.settings.lift_estimate):
+        if not guidance.settings.estimates:
             return
         if self.estimator is None:
             self.estimator = LoadEstimator(self.replanner.problem, guidance.settings,
@@ -437,9 +437,10 @@ class ClosedLoopPlanner:
         try:
             exit_s = guidance.open_loop_exit_time_s - t_s
             solved = self.replanner.solve(
-                t_plan, initial, guess, accelerations, scale,
-                exit_s + settings.replan_max_exit_delay_s, lift_scale,
-                max(1.0, exit_s - settings.replan_max_exit_advance_s))
+                t_plan, initial, guess, accelerations, density_scale=scale,
+                lift_scale=lift_scale,
+                remaining_max_s=exit_s + settings.replan_max_exit_delay_s,
+                remaining_min_s=max(1.0, exit_s - settings.replan_max_exit_advance_s))
         except PlannerError as error:
             iterate = error.iterate
             record = ReplanRecord(plan_id, step, t_s, error.status, False, error.iterations,

@@ -113,13 +113,17 @@ class GuidanceSettings(Config):
     density_min_drag_m_s2: float = param(
         0.01, unit='m/s^2', minimum=0.0, maximum=100.0,
         description='The density and lift estimates take the steps whose planned drag '
-                    'deceleration '
-                    'is at least this (above: too thin an atmosphere to measure)')
+                    'deceleration is at least this (above: too thin an atmosphere to measure)')
 
     @property
     def enabled(self) -> bool:
         """Tell whether the pass is re-planned."""
         return self.replan_period_s > 0.0
+
+    @property
+    def estimates(self) -> bool:
+        """Tell whether the re-plans use a measured estimate (density or lift)."""
+        return self.density_estimate or self.lift_estimate
 
 
 def replan_problem(problem: PlaneChangeProblem) -> OptimalControlProblem:
@@ -320,7 +324,7 @@ class Replanner:
         constants = dict(self.constants, density_scale=float(density_scale),
                          lift_scale=float(lift_scale))
         self.relaxed = []
-        if not (self.settings.density_estimate or self.settings.lift_estimate):
+        if not self.settings.estimates:
             return constants
         margin = 1.0 - self.problem.config.heating_margin
         start = self.heating(np.asarray(initial_state, dtype=float)[:, None], constants)
